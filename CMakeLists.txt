@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.20)
+project(echoloc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # A default, not a forced type: relocation is search-heavy and unusable at -O0.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(ECHOLOC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ECHOLOC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings on our own targets only (never on the imported ones).
+function(echoloc_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endfunction()
+
+# One static library per folder; dependencies point down only:
+# pipeline -> relocation, local_mapping -> data -> maps -> geometry
+add_subdirectory(geometry)
+add_subdirectory(maps)
+add_subdirectory(data)
+add_subdirectory(relocation)
+add_subdirectory(local_mapping)
+add_subdirectory(pipeline)
+
+if(ECHOLOC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,40 @@
+#pragma once
+// What was sensed: the sensor ring, frames of ranges with odometry (and truth, for evaluation
+// only), as the `echoloc-log/1` JSON of ../FORMATS.md. Readers validate and throw InputError
+// naming the source, the frame index and the problem.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "geometry/pose2.h"
+
+namespace echoloc {
+
+struct Frame {
+  double t = 0.0;
+  Pose2 odom;                                // pose by odometry, in the odometry frame
+  std::vector<std::optional<double>> ranges; // one per sensor; nullopt = no echo
+  std::optional<Pose2> truth;                // never read by relocation
+};
+
+struct SonarLog {
+  std::vector<Pose2> sensors;  // each transducer's pose in the robot frame
+  double min_range = 0.0;
+  double max_range = 10.0;
+  std::vector<Frame> frames;
+};
+
+struct LogLimits {
+  std::size_t max_bytes = 256u << 20;
+  std::size_t max_sensors = 1024;
+  std::size_t max_frames = 10000000;
+  double max_range_limit = 1000.0;  // metres: a larger max_range is rejected as absurd
+};
+
+SonarLog parse_log(std::string_view text, const std::string& source, const LogLimits& limits = {});
+SonarLog read_log(const std::string& path, const LogLimits& limits = {});
+std::string to_json(const SonarLog& log);
+void write_log(const SonarLog& log, const std::string& path);
+
+}  // namespace echoloc

@@ -1,0 +1,6 @@
+# geometry/: poses, targets, intersections, the sonar measurement model, the occlusion index (CGAL stays inside)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(echoloc_geometry STATIC ${sources})
+target_include_directories(echoloc_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(echoloc_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+echoloc_warnings(echoloc_geometry)

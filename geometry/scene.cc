@@ -1,0 +1,213 @@
+#include "geometry/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "geometry/predicates.h"
+
+namespace echoloc {
+namespace {
+
+constexpr double kJoinTolerance = 0.01;   // walls "meet" at a point within 1 cm
+constexpr double kEchoClearance = 0.01;   // the last 1 cm of an echo path is not tested
+constexpr int kMaxCellsPerAxis = 1024;
+
+// Liang-Barsky: does segment pq touch the closed box?
+bool segment_touches_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                         const Eigen::AlignedBox2d& box) {
+  double t0 = 0.0, t1 = 1.0;
+  const Eigen::Vector2d d = q - p;
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0.0) {
+      if (p[k] < box.min()[k] || p[k] > box.max()[k]) return false;
+      continue;
+    }
+    double ta = (box.min()[k] - p[k]) / d[k], tb = (box.max()[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+Eigen::AlignedBox2d target_box(const Target& t) {
+  Eigen::AlignedBox2d box(t.a);
+  if (t.type == TargetType::Plane) box.extend(t.b);
+  if (t.type == TargetType::Cylinder) {
+    box.extend(t.a + Eigen::Vector2d::Constant(t.radius));
+    box.extend(t.a - Eigen::Vector2d::Constant(t.radius));
+  }
+  return box;
+}
+
+double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                           const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + u * ab - p).norm();
+}
+
+}  // namespace
+
+// A uniform grid over the targets' bounding box; each cell lists the targets touching it
+// (compressed rows: cell c holds items[start[c] .. start[c+1]) ).
+struct Scene::Index {
+  std::vector<Target> targets;
+  Eigen::AlignedBox2d bounds;
+  double cell = 1.0;
+  int nx = 1, ny = 1;
+  std::vector<int> start, items;
+
+  int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - bounds.min().x()) / cell)), 0, nx - 1); }
+  int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - bounds.min().y()) / cell)), 0, ny - 1); }
+  Eigen::AlignedBox2d cell_box(int i, int j) const {
+    const Eigen::Vector2d lo = bounds.min() + cell * Eigen::Vector2d(i, j);
+    return {lo, lo + Eigen::Vector2d::Constant(cell)};
+  }
+
+  // Visits the cells of `box` (clipped to the grid) for which `keep(cell box)` holds.
+  template <class Keep, class Visit>
+  void for_cells(const Eigen::AlignedBox2d& box, Keep keep, Visit visit) const {
+    if (!box.intersects(bounds)) return;
+    const int i0 = ix(box.min().x()), i1 = ix(box.max().x());
+    const int j0 = iy(box.min().y()), j1 = iy(box.max().y());
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (keep(cell_box(i, j))) visit(j * nx + i);
+  }
+
+  void build() {
+    bounds = Eigen::AlignedBox2d();
+    for (const Target& t : targets) bounds.extend(target_box(t));
+    if (targets.empty()) bounds = Eigen::AlignedBox2d(Eigen::Vector2d::Zero());
+    bounds.min().array() -= 0.5;
+    bounds.max().array() += 0.5;
+    const Eigen::Vector2d size = bounds.sizes();
+    cell = std::max({1.0, size.x() / kMaxCellsPerAxis, size.y() / kMaxCellsPerAxis});
+    nx = std::max(1, static_cast<int>(std::ceil(size.x() / cell)));
+    ny = std::max(1, static_cast<int>(std::ceil(size.y() / cell)));
+
+    std::vector<std::pair<int, int>> entries;  // (cell, target)
+    for (int k = 0; k < static_cast<int>(targets.size()); ++k) {
+      const Target& t = targets[k];
+      auto add = [&](int c) { entries.emplace_back(c, k); };
+      if (t.type == TargetType::Plane) {
+        for_cells(target_box(t),
+                  [&](Eigen::AlignedBox2d b) {
+                    b.min().array() -= 1e-9;
+                    b.max().array() += 1e-9;
+                    return segment_touches_box(t.a, t.b, b);
+                  },
+                  add);
+      } else {
+        for_cells(target_box(t), [](const Eigen::AlignedBox2d&) { return true; }, add);
+      }
+    }
+    std::sort(entries.begin(), entries.end());
+    start.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
+    items.reserve(entries.size());
+    for (auto [c, k] : entries) {
+      ++start[c + 1];
+      items.push_back(k);
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  }
+
+  // Derives the free wedge of a point target from the planes meeting at it.
+  void derive_wedge(Target& t) const {
+    std::vector<int> near;
+    Eigen::AlignedBox2d box(t.a);
+    box.min().array() -= kJoinTolerance;
+    box.max().array() += kJoinTolerance;
+    for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
+              [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+
+    std::vector<double> angles;  // directions of the walls leaving the point
+    auto leave = [&](const Eigen::Vector2d& towards) {
+      const Eigen::Vector2d d = towards - t.a;
+      if (d.norm() > kJoinTolerance) angles.push_back(std::atan2(d.y(), d.x()));
+    };
+    for (int k : near) {
+      const Target& w = targets[k];
+      if (w.type != TargetType::Plane || distance_to_segment(t.a, w.a, w.b) > kJoinTolerance) continue;
+      leave(w.a);  // an end at the point contributes one direction, a wall through it two
+      leave(w.b);
+    }
+    if (angles.size() < 2) return;  // a free-standing point or a wall end: seen from all around
+    std::sort(angles.begin(), angles.end());
+    const bool concave = t.type == TargetType::Corner;
+    for (std::size_t k = 0; k < angles.size(); ++k) {
+      const double from = angles[k];
+      const double to = k + 1 < angles.size() ? angles[k + 1] : angles[0] + 2.0 * std::numbers::pi;
+      const double span = to - from;
+      if (span < 1e-6) continue;
+      if (concave ? span < std::numbers::pi - 1e-6 : span > std::numbers::pi + 1e-6)
+        t.wedge.push_back({{std::cos(from), std::sin(from)}, {std::cos(to), std::sin(to)}});
+    }
+  }
+};
+
+Scene::Scene(std::vector<Target> targets) {
+  auto index = std::make_shared<Index>();
+  index->targets = std::move(targets);
+  index->build();
+  for (Target& t : index->targets)
+    if (t.is_point() && t.wedge.empty()) index->derive_wedge(t);
+  index_ = std::move(index);
+}
+
+const std::vector<Target>& Scene::targets() const { return index_->targets; }
+
+Eigen::AlignedBox2d Scene::bounds() const { return index_->bounds; }
+
+Prediction Scene::predict(const Pose2& sensor, int target, const SonarModel& model) const {
+  const Eigen::Vector2d s = sensor.translation();
+  Prediction p = target_geometry(s, index_->targets[target]);
+  if (!p.visible()) return p;
+  if (!in_cone(sensor.theta, p.theta_t, model.beta)) p.visibility = Visibility::OutOfCone;
+  else if (p.range < model.min_range || p.range > model.max_range) p.visibility = Visibility::OutOfRange;
+  else if (occluded(s, p.point, target)) p.visibility = Visibility::Occluded;
+  return p;
+}
+
+bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int ignore) const {
+  const Index& ix = *index_;
+  const Eigen::Vector2d d = to - from;
+  const double len = d.norm();
+  if (len <= kEchoClearance) return false;
+  const Eigen::Vector2d end = to - (kEchoClearance / len) * d;
+  Eigen::AlignedBox2d box(from);
+  box.extend(end);
+  bool hit = false;
+  int tested[64];
+  int ntested = 0;
+  ix.for_cells(
+      box, [&](const Eigen::AlignedBox2d& b) { return !hit && segment_touches_box(from, end, b); },
+      [&](int c) {
+        for (int i = ix.start[c]; i < ix.start[c + 1] && !hit; ++i) {
+          const int k = ix.items[i];
+          const Target& t = ix.targets[k];
+          if (k == ignore || !t.occludes()) continue;
+          if (std::find(tested, tested + ntested, k) != tested + ntested) continue;
+          if (ntested < 64) tested[ntested++] = k;
+          hit = t.type == TargetType::Plane ? detail::segments_intersect(from, end, t.a, t.b)
+                                            : detail::segment_within(from, end, t.a, t.radius);
+        }
+      });
+  return hit;
+}
+
+void Scene::query(const Eigen::AlignedBox2d& box, std::vector<int>& out) const {
+  const Index& ix = *index_;
+  const std::size_t first = out.size();
+  ix.for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
+               [&](int c) { out.insert(out.end(), ix.items.begin() + ix.start[c], ix.items.begin() + ix.start[c + 1]); });
+  std::sort(out.begin() + first, out.end());
+  out.erase(std::unique(out.begin() + first, out.end()), out.end());
+}
+
+}  // namespace echoloc
