@@ -4,12 +4,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/junction.h"
 #include "geometry/predicates.h"
 
 namespace echoloc {
 namespace {
 
-constexpr double kJoinTolerance = 0.01;   // walls "meet" at a point within 1 cm
 constexpr double kEchoClearance = 0.01;   // the last 1 cm of an echo path is not tested
 constexpr int kMaxCellsPerAxis = 1024;
 
@@ -40,13 +40,6 @@ Eigen::AlignedBox2d target_box(const Target& t) {
     box.extend(t.a - Eigen::Vector2d::Constant(t.radius));
   }
   return box;
-}
-
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                           const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + u * ab - p).norm();
 }
 
 }  // namespace
@@ -115,39 +108,24 @@ struct Scene::Index {
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   }
 
-  // Derives the free wedge of a point target from the planes meeting at it.
+  // Derives the free wedge of a point target from the planes meeting at it (geometry/junction.h).
   void derive_wedge(Target& t) const {
     std::vector<int> near;
     Eigen::AlignedBox2d box(t.a);
-    box.min().array() -= kJoinTolerance;
-    box.max().array() += kJoinTolerance;
+    box.min().array() -= kJunctionTolerance;
+    box.max().array() += kJunctionTolerance;
     for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
               [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
-
-    std::vector<double> angles;  // directions of the walls leaving the point
-    auto leave = [&](const Eigen::Vector2d& towards) {
-      const Eigen::Vector2d d = towards - t.a;
-      if (d.norm() > kJoinTolerance) angles.push_back(std::atan2(d.y(), d.x()));
-    };
-    for (int k : near) {
-      const Target& w = targets[k];
-      if (w.type != TargetType::Plane || distance_to_segment(t.a, w.a, w.b) > kJoinTolerance) continue;
-      leave(w.a);  // an end at the point contributes one direction, a wall through it two
-      leave(w.b);
-    }
-    if (angles.size() < 2) return;  // a free-standing point or a wall end: seen from all around
-    std::sort(angles.begin(), angles.end());
+    std::vector<Target> walls;
+    for (int k : near) walls.push_back(targets[k]);
     const bool concave = t.type == TargetType::Corner;
-    for (std::size_t k = 0; k < angles.size(); ++k) {
-      const double from = angles[k];
-      const double to = k + 1 < angles.size() ? angles[k + 1] : angles[0] + 2.0 * std::numbers::pi;
-      const double span = to - from;
-      if (span < 1e-6) continue;
-      if (concave ? span < std::numbers::pi - 1e-6 : span > std::numbers::pi + 1e-6)
-        t.wedge.push_back({{std::cos(from), std::sin(from)}, {std::cos(to), std::sin(to)}});
-    }
+    for (const JunctionSector& s : junction_sectors(t.a, walls))
+      if (s.free && (concave ? s.span < std::numbers::pi - 1e-6 : s.span > std::numbers::pi + 1e-6))
+        t.wedge.push_back(s.sector);
+    // No sector of the right kind (a point the map labels against its walls): seen from all
+    // around rather than never.
   }
 };
 

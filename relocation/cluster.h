@@ -1,0 +1,19 @@
+#pragma once
+// Step 5 of Algorithm 1: clustering of computed locations within (x_e, y_e, theta_e) and
+// ranking by number of matches, then residual.
+#include <vector>
+
+#include "relocation/config.h"
+#include "relocation/solution.h"
+
+namespace echoloc {
+
+// Best first: more matches, then smaller rms (then position, for a deterministic order).
+bool better(const Solution& a, const Solution& b);
+
+// Greedy in rank order: a solution within the tolerances of a cluster's best member joins it.
+// Each cluster is reported at the mean pose of its members with the best member's match count,
+// residual and assignment (members with fewer matches do not move the mean).
+std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const RelocationConfig& config);
+
+}  // namespace echoloc

@@ -1,0 +1,38 @@
+#include "relocation/config.h"
+
+#include <cmath>
+#include <string>
+
+#include "geometry/errors.h"
+
+namespace echoloc {
+namespace {
+
+void require(bool ok, const char* field, const std::string& domain) {
+  if (!ok) throw ConfigError(std::string(field) + " must be " + domain);
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+void RelocationConfig::validate() const {
+  require(finite(range_tolerance) && range_tolerance > 0.0, "range_tolerance (r_e)", "a positive number of metres");
+  require(finite(beta) && beta > 0.0 && beta < std::numbers::pi, "beta", "between 0 and 180 degrees");
+  require(min_matches >= 2, "min_matches (N)", "at least 2");
+  require(delta >= 0, "delta", "zero or more");
+  require(finite(cluster_xy) && cluster_xy > 0.0, "cluster_xy (x_e, y_e)", "a positive number of metres");
+  require(finite(cluster_theta) && cluster_theta > 0.0 && cluster_theta <= std::numbers::pi,
+          "cluster_theta (theta_e)", "between 0 and 180 degrees");
+  require(finite(min_range) && min_range >= 0.0, "min_range", "zero or more metres");
+  require(finite(max_range) && max_range > min_range && max_range <= 1000.0, "max_range",
+          "above min_range and at most 1000 m");
+  require(finite(range_sigma) && range_sigma > 0.0, "range_sigma", "a positive number of metres");
+  require(finite(angle_sigma) && angle_sigma > 0.0, "angle_sigma", "a positive angle");
+  require(finite(loss_scale) && loss_scale > 0.0, "loss_scale", "positive");
+  require(refine_rounds >= 1 && refine_rounds <= 100, "refine_rounds", "between 1 and 100");
+  require(max_solutions >= 0, "max_solutions", "zero (all) or more");
+  require(finite(deadline_ms) && deadline_ms >= 0.0, "deadline_ms", "zero (none) or more milliseconds");
+}
+
+}  // namespace echoloc

@@ -1,0 +1,42 @@
+#pragma once
+// The one configuration of single-scan and multi-vantage relocation (Algorithm 1). Defaults
+// are the thesis's control parameters (section 3.2, Algorithm 1 lines 8-14).
+#include <numbers>
+
+namespace echoloc {
+
+enum class RobustLoss { None, Huber, Cauchy };
+
+struct RelocationConfig {
+  static constexpr double kDeg = std::numbers::pi / 180.0;
+
+  double range_tolerance = 0.10;       // r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)
+  double beta = 50.0 * kDeg;           // visibility angle, full width (Eq. 3.2)
+  int min_matches = 6;                 // N: fewest matched returns for a solution
+  int delta = 0;                       // Delta: keep solutions within Delta matches of the best
+  double cluster_xy = 0.10;            // x_e = y_e, metres (step 5)
+  double cluster_theta = 10.0 * kDeg;  // theta_e (step 5)
+  double min_range = 0.0;              // metres; the CLI takes both limits from the log
+  double max_range = 10.0;             // metres
+
+  // Step 4, least squares: range residuals are weighted by 1/range_sigma, and an echo whose
+  // bearing leaves its cone (Eq. 3.2) costs (excess angle / angle_sigma)^2.
+  double range_sigma = 0.02;           // metres
+  double angle_sigma = 1.0 * kDeg;
+  RobustLoss loss = RobustLoss::Huber;  // on range residuals, scale `loss_scale` (in sigmas)
+  double loss_scale = 2.0;
+  int refine_rounds = 3;               // re-match and re-solve until the matches stop changing
+
+  // Off by default: a feature may explain returns of several sensors (three adjacent sonars
+  // hear the same wall); each return still matches at most one feature. When true, each feature
+  // also explains at most one return.
+  bool unique_features = false;
+
+  int max_solutions = 0;               // 0: return every cluster
+  double deadline_ms = 0.0;            // 0: no deadline; else stop searching and mark incomplete
+
+  // Throws ConfigError naming the field if a value is outside its domain.
+  void validate() const;
+};
+
+}  // namespace echoloc

@@ -1,0 +1,198 @@
+#include "relocation/hypothesis.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace echoloc {
+namespace {
+
+Eigen::Vector2d rotate(double theta, const Eigen::Vector2d& v) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+double point_segment_distance(const Eigen::Vector2d& x, const Eigen::Vector2d& a,
+                              const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double u = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + u * ab - x).norm();
+}
+
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                        const Eigen::Vector2d& d) {
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;  // proper crossing
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
+                   point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+}
+
+// Largest distance from x to the segment ab (attained at an end).
+double far_distance(const Eigen::Vector2d& x, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::max((x - a).norm(), (x - b).norm());
+}
+
+// The sensor's locus for echo e on face f: plane -> offset segment; point -> circle.
+struct Locus {
+  bool segment;
+  Eigen::Vector2d a, b;  // segment ends, or circle centre in a
+  double radius;
+};
+
+Locus locus(const Echo& e, const Face& f) {
+  if (f.is_plane()) return {true, f.p + e.range * f.n, f.q + e.range * f.n, 0.0};
+  return {false, f.p, f.p, e.range + f.radius};
+}
+
+// Smallest distance between two loci.
+double locus_distance(const Locus& u, const Locus& v) {
+  if (u.segment && v.segment) return segment_distance(u.a, u.b, v.a, v.b);
+  if (!u.segment && !v.segment) {
+    const double d = (u.a - v.a).norm();
+    if (d > u.radius + v.radius) return d - u.radius - v.radius;
+    return std::max(0.0, std::abs(u.radius - v.radius) - d);
+  }
+  const Locus& seg = u.segment ? u : v;
+  const Locus& circ = u.segment ? v : u;
+  const double near = point_segment_distance(circ.a, seg.a, seg.b);
+  const double far = far_distance(circ.a, seg.a, seg.b);
+  if (circ.radius < near) return near - circ.radius;
+  if (circ.radius > far) return circ.radius - far;
+  return 0.0;
+}
+
+struct Constraint {
+  bool line;
+  Line l;
+  Circle c;
+};
+
+// Figs. 3-5 to 3-7: the robot-position constraint of echo e matched to face f at heading theta.
+Constraint position_constraint(const Echo& e, const Face& f, double theta) {
+  const Eigen::Vector2d offset = rotate(theta, e.s);
+  if (f.is_plane()) return {true, {f.n, f.c + e.range - f.n.dot(offset)}, {}};
+  return {false, {}, {f.p - offset, e.range + f.radius}};
+}
+
+Intersections intersect(const Constraint& a, const Constraint& b, double slack) {
+  if (a.line && b.line) return intersect(a.l, b.l);
+  if (a.line) return intersect(a.l, b.c, slack);
+  if (b.line) return intersect(b.l, a.c, slack);
+  return intersect(a.c, b.c, slack);
+}
+
+double mean_angle(double a, double b) { return wrap_angle(a + 0.5 * wrap_angle(b - a)); }
+
+}  // namespace
+
+std::vector<Face> make_faces(const Scene& scene) {
+  std::vector<Face> faces;
+  const auto& targets = scene.targets();
+  for (int k = 0; k < static_cast<int>(targets.size()); ++k) {
+    const Target& t = targets[k];
+    Face f;
+    f.target = k;
+    f.type = t.type;
+    f.p = t.a;
+    f.q = t.b;
+    f.radius = t.type == TargetType::Cylinder ? t.radius : 0.0;
+    if (t.type != TargetType::Plane) {
+      faces.push_back(f);
+      continue;
+    }
+    const Eigen::Vector2d dir = (t.b - t.a).normalized();
+    const Eigen::Vector2d left(-dir.y(), dir.x());
+    for (int side : {+1, -1}) {
+      if ((side > 0 && t.free_side == FreeSide::Right) || (side < 0 && t.free_side == FreeSide::Left)) continue;
+      f.n = side * left;
+      f.c = f.n.dot(t.a);
+      f.alpha = std::atan2(-f.n.y(), -f.n.x());
+      faces.push_back(f);
+    }
+  }
+  return faces;
+}
+
+double face_distance(const Face& a, const Face& b) {
+  const Locus u = a.is_plane() ? Locus{true, a.p, a.q, 0} : Locus{false, a.p, a.p, a.radius};
+  const Locus v = b.is_plane() ? Locus{true, b.p, b.q, 0} : Locus{false, b.p, b.p, b.radius};
+  if (!u.segment && !v.segment) return std::max(0.0, (u.a - v.a).norm() - u.radius - v.radius);
+  if (u.segment && v.segment) return segment_distance(u.a, u.b, v.a, v.b);
+  const Locus& seg = u.segment ? u : v;
+  const Locus& circ = u.segment ? v : u;
+  return std::max(0.0, point_segment_distance(circ.a, seg.a, seg.b) - circ.radius);
+}
+
+std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range) {
+  std::vector<Echo> echoes;
+  for (int k = 0; k < static_cast<int>(obs.size()); ++k) {
+    const Observation& o = obs[k];
+    if (!(o.range >= min_range && o.range <= max_range)) continue;
+    echoes.push_back({o.sensor.translation(), o.sensor.theta, o.range, k});
+  }
+  return echoes;
+}
+
+bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
+                        const RelocationConfig& config) {
+  // Binary angle constraint: both planes imply a robot heading, theta_t - theta_s, within
+  // beta/2 each; they must agree within beta.
+  if (f1.is_plane() && f2.is_plane() &&
+      std::abs(wrap_angle((f1.alpha - e1.heading) - (f2.alpha - e2.heading))) > config.beta)
+    return false;
+  // Visibility regions: the loci of the two sensors must come within the sensors' spacing.
+  const double spacing = (e1.s - e2.s).norm();
+  return locus_distance(locus(e1, f1), locus(e2, f2)) <= spacing + 2.0 * config.range_tolerance;
+}
+
+double heading_towards(const Echo& e, const Face& f, const Eigen::Vector2d& P, double theta) {
+  if (f.is_plane()) return wrap_angle(f.alpha - e.heading);
+  const Eigen::Vector2d d = f.p - (P + rotate(theta, e.s));
+  return wrap_angle(std::atan2(d.y(), d.x()) - e.heading);
+}
+
+int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
+                       const RelocationConfig& config, TrialPose out[2]) {
+  const double slack = config.range_tolerance;
+  // Initial positions and headings. With a plane the heading follows from its normal. Without,
+  // assume each sensor looks straight at its target: the target is then at the robot-frame
+  // point z = s + (R + r) u(theta_s), so P is on the circle |P - q| = |z| whatever the heading.
+  Intersections start;
+  double start_theta[2] = {0, 0};
+  if (f1.is_plane() || f2.is_plane()) {
+    double theta = f1.is_plane() ? f1.alpha - e1.heading : f2.alpha - e2.heading;
+    if (f1.is_plane() && f2.is_plane()) theta = mean_angle(theta, f2.alpha - e2.heading);
+    start = intersect(position_constraint(e1, f1, theta), position_constraint(e2, f2, theta), slack);
+    start_theta[0] = start_theta[1] = theta;
+  } else {
+    auto on_axis = [](const Echo& e, const Face& f) {
+      return Eigen::Vector2d(e.s + (e.range + f.radius) * Eigen::Vector2d(std::cos(e.heading), std::sin(e.heading)));
+    };
+    const Eigen::Vector2d z1 = on_axis(e1, f1), z2 = on_axis(e2, f2);
+    start = intersect(Circle{f1.p, z1.norm()}, Circle{f2.p, z2.norm()}, slack);
+    for (int k = 0; k < start.count; ++k) {
+      const Eigen::Vector2d d1 = f1.p - start.p[k], d2 = f2.p - start.p[k];
+      start_theta[k] = mean_angle(std::atan2(d1.y(), d1.x()) - std::atan2(z1.y(), z1.x()),
+                                  std::atan2(d2.y(), d2.x()) - std::atan2(z2.y(), z2.x()));
+    }
+  }
+  // Trial heading and position, refined together: theta from the bearings at P, P from the
+  // constraints at theta (two rounds are plenty: sensor offsets are small against ranges).
+  int n = 0;
+  for (int k = 0; k < start.count; ++k) {
+    Eigen::Vector2d P = start.p[k];
+    double theta = start_theta[k];
+    bool ok = true;
+    for (int round = 0; round < 2 && ok; ++round) {
+      theta = mean_angle(heading_towards(e1, f1, P, theta), heading_towards(e2, f2, P, theta));
+      const Intersections x = intersect(position_constraint(e1, f1, theta), position_constraint(e2, f2, theta), slack);
+      ok = x.count > 0;
+      if (ok) P = (x.count == 2 && (x.p[1] - P).squaredNorm() < (x.p[0] - P).squaredNorm()) ? x.p[1] : x.p[0];
+    }
+    if (ok) out[n++] = {P, theta};
+  }
+  return n;
+}
+
+}  // namespace echoloc

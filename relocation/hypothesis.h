@@ -1,0 +1,76 @@
+#pragma once
+// Step 1 of Algorithm 1: pairings of two returns with two targets, the binary constraints that
+// prune them before any pose is computed, and generate_locations (0, 1 or 2 trial poses each).
+//
+// With the robot at position P and heading theta, sensor i sits at p_i = P + R(theta) s_i.
+// Matched to a plane face (n . x = c, n towards the free side) its range R_i puts P on the line
+//   n . P = c + R_i - n . R(theta) s_i                      (Fig. 3-5)
+// and matched to a point or cylinder (centre q, radius r, r = 0 for points) on the circle
+//   |P + R(theta) s_i - q| = R_i + r                       (Figs. 3-6, 3-7)
+// The trial heading assumes each sensor looks straight at its target (the centre of its cone,
+// Eq. 3.2): theta = mean_i(theta_t,i - theta_s,i), iterated with P since theta_t of a point
+// depends on where the sensor is.
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "data/observations.h"
+#include "geometry/intersections.h"
+#include "geometry/scene.h"
+#include "geometry/target.h"
+#include "relocation/config.h"
+
+namespace echoloc {
+
+// A target as a hypothesis: one reflecting face of a plane, or a point or cylinder.
+struct Face {
+  int target = 0;                  // scene index
+  TargetType type = TargetType::Plane;
+  Eigen::Vector2d n{0, 0};         // plane: unit normal towards the reflecting side
+  double c = 0;                    // plane: n . x = c on the wall
+  double alpha = 0;                // plane: theta_t, the bearing from a sensor to the wall (-n)
+  Eigen::Vector2d p{0, 0}, q{0, 0};  // plane: segment ends; point, cylinder: p = centre
+  double radius = 0;               // cylinder radius, 0 otherwise
+  bool is_plane() const { return type == TargetType::Plane; }
+};
+
+// The faces of all targets: two per two-sided plane, one per other target.
+std::vector<Face> make_faces(const Scene& scene);
+
+// Smallest distance between the two targets' shapes (segments, points, circle surfaces).
+double face_distance(const Face& a, const Face& b);
+
+// An observation prepared for the search.
+struct Echo {
+  Eigen::Vector2d s{0, 0};  // sensor position in the robot frame
+  double heading = 0;       // sensor axis in the robot frame (theta_s relative to the robot)
+  double range = 0;         // R
+  int observation = 0;      // index into the observations
+};
+
+std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range);
+
+// The binary constraints for the pairings e1:f1, e2:f2 (section 3.2, step 1):
+//  - binary angle constraint (plane-plane): the headings each plane implies, theta_t - theta_s,
+//    agree within beta;
+//  - visibility regions: sensor 1 lies on the locus at range R1 in front of f1 (an offset copy
+//    of a plane segment, a circle around a point), sensor 2 likewise; the loci must come within
+//    |s1 - s2| (+ r_e slack) of each other, since the sensors are rigidly mounted.
+bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
+                        const RelocationConfig& config);
+
+struct TrialPose {
+  Eigen::Vector2d position{0, 0};
+  double theta = 0;
+};
+
+// generate_locations: the 0, 1 or 2 trial poses of the pairings e1:f1, e2:f2. Near-tangent
+// constraints that miss by up to r_e still give their closest-approach point.
+int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
+                       const RelocationConfig& config, TrialPose out[2]);
+
+// The robot heading at which sensor e would look straight at face f from robot position P
+// (heading theta used for the sensor's offset): theta_t - theta_s.
+double heading_towards(const Echo& e, const Face& f, const Eigen::Vector2d& P, double theta);
+
+}  // namespace echoloc

@@ -1,0 +1,72 @@
+#pragma once
+// Steps 2 and 3 of Algorithm 1: feasibility of a trial pose for its generating pairings, and
+// prediction and matching of the other returns.
+//
+// The heading is carried as an interval, not a point: sensor k matched to a target at bearing
+// theta_t constrains the robot heading to theta_t - theta_s,k +- beta/2 (Eq. 3.2). Every match
+// narrows the interval; a candidate whose cone misses it is rejected. The midpoint of the final
+// interval is the trial heading handed to refinement.
+#include <span>
+#include <vector>
+
+#include "geometry/scene.h"
+#include "relocation/config.h"
+#include "relocation/hypothesis.h"
+#include "relocation/solution.h"
+
+namespace echoloc {
+
+// Robot headings theta + [lo, hi] consistent with all cones so far (offsets from theta).
+struct HeadingInterval {
+  double lo = -1e9, hi = 1e9;
+  bool empty() const { return lo > hi; }
+  bool bounded() const { return lo > -1e8 && hi < 1e8; }
+  double mid() const { return bounded() ? 0.5 * (lo + hi) : 0.0; }
+};
+
+class Matcher {
+ public:
+  Matcher(const Scene& scene, const RelocationConfig& config) : scene_(scene), config_(config) {}
+
+  // Step 2: is the trial pose feasible for e:f? The target must be on its reflecting side
+  // (free side, segment, wedge), at range R within r_e, in the cone (Eq. 3.2) for some heading
+  // of `h` (which it narrows), and not occluded. On success appends the match.
+  bool feasible(const Pose2& robot, const Echo& e, int target, HeadingInterval& h,
+                std::vector<Match>& matches) const;
+
+  // Step 3: predicted returns of the targets visible from `robot` matched to the echoes not yet
+  // in `matches` (Eq. 3.3; the closest prediction wins, each echo used once). Stops early, and
+  // returns false, as soon as `needed` matches can no longer be reached.
+  bool match_remaining(const Pose2& robot, std::span<const Echo> echoes, HeadingInterval& h,
+                       std::vector<Match>& matches, int needed) const;
+
+  // Trial heading (step 2): the mean over `matches` of the offset at which each sensor would
+  // look straight at its target, clamped into h; as an offset from robot.theta.
+  double trial_heading_offset(const Pose2& robot, std::span<const Echo> echoes,
+                              const std::vector<Match>& matches, const HeadingInterval& h) const;
+
+  // The heading interval implied by `matches` at `robot` (empty if they disagree).
+  HeadingInterval heading_interval(const Pose2& robot, std::span<const Echo> echoes,
+                                   const std::vector<Match>& matches) const;
+
+ private:
+  struct Candidate {
+    double error;  // |R_hat - R|
+    double predicted;  // R_hat
+    int target;
+    double offset; // robot heading offset at which the sensor looks straight at the target
+    Eigen::Vector2d point;
+  };
+  // All geometric candidates for echo e (range within r_e, cone meeting h), closest first.
+  void candidates(const Pose2& robot, const Echo& e, const HeadingInterval& h,
+                  const std::vector<Match>& matches, std::vector<Candidate>& out) const;
+  // The robot heading offset at which the matched sensor looks straight at its target.
+  double offset_of(const Pose2& robot, std::span<const Echo> echoes, const Match& m) const;
+  bool accept(const Pose2& robot, const Echo& e, const Candidate& c, HeadingInterval& h,
+              std::vector<Match>& matches) const;
+
+  const Scene& scene_;
+  const RelocationConfig& config_;
+};
+
+}  // namespace echoloc

@@ -1,0 +1,117 @@
+#include "relocation/refine.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace echoloc {
+
+ResidualTarget residual_target(const Target& t, const Eigen::Vector2d& p) {
+  ResidualTarget r;
+  if (t.type == TargetType::Plane) {
+    const Eigen::Vector2d dir = (t.b - t.a).normalized();
+    r.n = Eigen::Vector2d(-dir.y(), dir.x());
+    if (r.n.dot(p - t.a) < 0.0) r.n = -r.n;
+    r.c = r.n.dot(t.a);
+    return r;
+  }
+  r.plane = false;
+  r.q = t.a;
+  r.radius = t.type == TargetType::Cylinder ? t.radius : 0.0;
+  return r;
+}
+
+namespace {
+
+// Sensor position p = P + R(theta) s for pose = (x, y, theta).
+template <class T>
+void sensor_position(const T* pose, const Eigen::Vector2d& s, T* p) {
+  using std::cos, std::sin;
+  const T c = cos(pose[2]), sn = sin(pose[2]);
+  p[0] = pose[0] + c * s.x() - sn * s.y();
+  p[1] = pose[1] + sn * s.x() + c * s.y();
+}
+
+}  // namespace
+
+template <class T>
+bool RangeCost::operator()(const T* pose, T* residual) const {
+  using std::sqrt;
+  T p[2];
+  sensor_position(pose, e_.s, p);
+  T predicted;
+  if (t_.plane) {
+    predicted = t_.n.x() * p[0] + t_.n.y() * p[1] - t_.c;
+  } else {
+    const T dx = p[0] - t_.q.x(), dy = p[1] - t_.q.y();
+    predicted = sqrt(dx * dx + dy * dy) - t_.radius;
+  }
+  residual[0] = (e_.range - predicted) / sigma_;
+  return true;
+}
+
+BearingCost::BearingCost(const Echo& e, const ResidualTarget& t, double beta, double cone_sigma)
+    : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(beta / std::sqrt(12.0)), cone_sigma_(cone_sigma) {}
+
+template <class T>
+bool BearingCost::operator()(const T* pose, T* residual) const {
+  using std::atan2, std::cos, std::sin;
+  T p[2];
+  sensor_position(pose, e_.s, p);
+  const T theta_t = t_.plane ? T(std::atan2(-t_.n.y(), -t_.n.x())) : atan2(t_.q.y() - p[1], t_.q.x() - p[0]);
+  const T d = pose[2] + e_.heading - theta_t;
+  const T off = atan2(sin(d), cos(d));  // wrapped to (-pi, pi]
+  const T excess = (off < T(0) ? -off : off) - half_;
+  residual[0] = off / bearing_sigma_;
+  residual[1] = excess > T(0) ? excess / cone_sigma_ : T(0);
+  return true;
+}
+
+ceres::CostFunction* RangeCost::Create(const Echo& e, const ResidualTarget& t, double sigma) {
+  return new ceres::AutoDiffCostFunction<RangeCost, 1, 3>(new RangeCost(e, t, sigma));
+}
+
+ceres::CostFunction* BearingCost::Create(const Echo& e, const ResidualTarget& t, double beta, double cone_sigma) {
+  return new ceres::AutoDiffCostFunction<BearingCost, 2, 3>(new BearingCost(e, t, beta, cone_sigma));
+}
+
+Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std::vector<Match>& matches,
+                    const Pose2& start, const RelocationConfig& config) {
+  double pose[3] = {start.x, start.y, start.theta};
+  ceres::Problem problem;
+  std::vector<std::pair<const Echo*, ResidualTarget>> terms;
+  for (const Match& m : matches) {
+    const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
+    const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
+    terms.emplace_back(&*e, t);
+    ceres::LossFunction* loss = nullptr;
+    if (config.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(config.loss_scale);
+    if (config.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(config.loss_scale);
+    problem.AddResidualBlock(RangeCost::Create(*e, t, config.range_sigma), loss, pose);
+    problem.AddResidualBlock(BearingCost::Create(*e, t, config.beta, config.angle_sigma), nullptr, pose);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 20;
+  options.logging_type = ceres::SILENT;
+  options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+
+  Refined out{{pose[0], pose[1], wrap_angle(pose[2])}, 0.0};
+  double sum = 0.0;
+  for (const auto& [e, t] : terms) {
+    double r = 0.0;
+    RangeCost(*e, t, 1.0)(pose, &r);
+    sum += r * r;
+  }
+  out.rms = terms.empty() ? 0.0 : std::sqrt(sum / terms.size());
+  return out;
+}
+
+}  // namespace echoloc
+
+namespace echoloc {
+// For numeric-derivative checks and plain evaluation.
+template bool RangeCost::operator()<double>(const double*, double*) const;
+template bool BearingCost::operator()<double>(const double*, double*) const;
+}  // namespace echoloc

@@ -1,0 +1,157 @@
+#include "relocation/relocate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unordered_set>
+
+#include "relocation/cluster.h"
+#include "relocation/matching.h"
+#include "relocation/refine.h"
+
+namespace echoloc {
+namespace {
+
+// Sensors of one robot are at most this far apart (a ring of radius 0.5 m).
+constexpr double kMaxSensorSpacing = 1.0;
+
+std::uint64_t assignment_key(std::vector<Match> matches) {
+  std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
+    return a.observation != b.observation ? a.observation < b.observation : a.target < b.target;
+  });
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over (observation, target)
+  for (const Match& m : matches)
+    for (int v : {m.observation, m.target}) {
+      h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(v));
+      h *= 1099511628211ull;
+    }
+  return h;
+}
+
+// The running solution set of Algorithm 1 with its pruning by N and Delta (lines 38-48).
+class SolutionSet {
+ public:
+  explicit SolutionSet(const RelocationConfig& c) : n_(c.min_matches), delta_(c.delta) {}
+  int needed() const { return n_; }
+  void add(Solution s) {
+    const int k = s.matches;
+    if (k < n_) return;
+    solutions_.push_back(std::move(s));
+    if (k - delta_ > n_) {  // prune(x, K - Delta); N <- K - Delta
+      n_ = k - delta_;
+      std::erase_if(solutions_, [&](const Solution& x) { return x.matches < n_; });
+    }
+  }
+  std::vector<Solution> take() { return std::move(solutions_); }
+
+ private:
+  int n_, delta_;
+  std::vector<Solution> solutions_;
+};
+
+}  // namespace
+
+Relocator::Relocator(Scene scene, const RelocationConfig& config)
+    : scene_(std::move(scene)), config_(config), faces_(make_faces(scene_)) {
+  config_.validate();
+  // Two returns of one scan are at most 2 max_range + spacing apart: only faces that close can
+  // be paired (the distance binary constraint, precomputed per map).
+  const double reach = 2.0 * config_.max_range + kMaxSensorSpacing + 2.0 * config_.range_tolerance;
+  std::vector<std::vector<int>> faces_of(scene_.targets().size());
+  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) faces_of[faces_[f].target].push_back(f);
+  neighbours_.resize(faces_.size());
+  std::vector<int> near;
+  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) {
+    const Target& t = scene_.targets()[faces_[f].target];
+    Eigen::AlignedBox2d box(t.a);
+    box.extend(t.type == TargetType::Plane ? t.b : t.a);
+    box.min().array() -= reach + t.radius;
+    box.max().array() += reach + t.radius;
+    near.clear();
+    scene_.query(box, near);
+    for (int target : near)
+      for (int g : faces_of[target]) {
+        if (g == f && faces_[f].is_plane()) continue;  // one face twice: parallel lines, no pose
+        const double d = face_distance(faces_[f], faces_[g]);
+        if (d <= reach) neighbours_[f].emplace_back(d, g);
+      }
+    std::sort(neighbours_[f].begin(), neighbours_[f].end());
+  }
+}
+
+RelocationResult Relocator::relocate(std::span<const Observation> observations) const {
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  RelocationResult result;
+  const std::vector<Echo> echoes = make_echoes(observations, config_.min_range, config_.max_range);
+  const Matcher matcher(scene_, config_);
+  SolutionSet solutions(config_);
+  std::unordered_set<std::uint64_t> refined_assignments;
+  std::vector<Match> matches;
+
+  // Steps 2-4 for one trial pose.
+  auto test_pose = [&](const TrialPose& trial, const Echo& e1, const Face& f1, const Echo& e2, const Face& f2) {
+    ++result.stats.trial_poses;
+    Pose2 robot{trial.position.x(), trial.position.y(), trial.theta};
+    // Step 2: removal of infeasible trial positions.
+    HeadingInterval h;
+    matches.clear();
+    if (!matcher.feasible(robot, e1, f1.target, h, matches) || !matcher.feasible(robot, e2, f2.target, h, matches))
+      return;
+    ++result.stats.feasible_poses;
+    // Step 3: matching of additional range values.
+    if (!matcher.match_remaining(robot, echoes, h, matches, solutions.needed())) return;
+    // Step 4: least squares over all matches, then re-match at the refined pose until stable.
+    robot.theta = wrap_angle(robot.theta + matcher.trial_heading_offset(robot, echoes, matches, h));
+    Refined refined{robot, 0.0};
+    for (int round = 0; round < config_.refine_rounds; ++round) {
+      if (!refined_assignments.insert(assignment_key(matches)).second) return;  // done before
+      ++result.stats.refined;
+      refined = refine_pose(scene_, echoes, matches, refined.pose, config_);
+      HeadingInterval h2 = matcher.heading_interval(refined.pose, echoes, matches);
+      if (h2.empty()) h2 = HeadingInterval{};
+      std::vector<Match> rematched;
+      matcher.match_remaining(refined.pose, echoes, h2, rematched, 0);
+      if (assignment_key(rematched) == assignment_key(matches)) break;
+      matches = std::move(rematched);
+      if (static_cast<int>(matches.size()) < solutions.needed()) return;
+    }
+    Solution s;
+    s.pose = refined.pose;
+    s.matches = static_cast<int>(matches.size());
+    s.rms = refined.rms;
+    s.assignment = matches;
+    solutions.add(std::move(s));
+  };
+
+  // Step 1: every pair of returns with every pair of targets, pruned by binary constraints.
+  long long since_clock = 0;
+  for (std::size_t i = 0; i + 1 < echoes.size() && result.complete; ++i) {
+    for (std::size_t j = i + 1; j < echoes.size() && result.complete; ++j) {
+      const Echo& e1 = echoes[i];
+      const Echo& e2 = echoes[j];
+      const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
+      for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
+        for (const auto& [distance, q] : neighbours_[p]) {
+          if (distance > reach) break;
+          ++result.stats.pairings;
+          if (!binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
+          ++result.stats.constraint_passed;
+          TrialPose trials[2];
+          const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
+          for (int k = 0; k < n; ++k) test_pose(trials[k], e1, faces_[p], e2, faces_[q]);
+        }
+        if (config_.deadline_ms > 0.0 && (since_clock += neighbours_[p].size()) > 4096) {
+          since_clock = 0;
+          const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+          if (ms > config_.deadline_ms) result.complete = false;
+        }
+      }
+    }
+  }
+  // Step 5: clustering of computed locations, ranking.
+  result.solutions = cluster_and_rank(solutions.take(), config_);
+  return result;
+}
+
+}  // namespace echoloc

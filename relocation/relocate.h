@@ -1,0 +1,48 @@
+#pragma once
+// Search-based relocation (Cheng, "Mobile Robot Relocation", ch. 3, Algorithm 1; after Lim and
+// Leonard, IEEE PAMI 22(9), 2000): find the robot pose from sonar returns and a feature map
+// with no prior, by hypothesize and test over an interpretation tree.
+//
+//   candidates = pairings of two returns with two targets      // step 1 + binary constraints
+//   poses      = generate_locations(candidates)                // 0-2 per pairing, trial heading
+//   poses      = keep_feasible(poses)                          // step 2: Eq. 3.2, occlusion
+//   scored     = match_remaining(poses)                        // step 3: Eq. 3.3
+//   refined    = refine_least_squares(scored)                  // step 4: Ceres, prune N/Delta
+//   solutions  = cluster_and_rank(refined)                     // step 5
+//
+// Returns are observations (data/observations.h): a range and the pose of its sensor in the
+// robot frame at the time of the last frame. A single scan and a segment of frames carried
+// together by odometry are searched by the same code.
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "data/observations.h"
+#include "geometry/scene.h"
+#include "relocation/config.h"
+#include "relocation/hypothesis.h"
+#include "relocation/solution.h"
+
+namespace echoloc {
+
+// Holds a map's scene and per-map indexes (target faces, each face's neighbours sorted by
+// distance). Build once, relocate many times; relocate() is const and thread-safe.
+class Relocator {
+ public:
+  // Throws ConfigError for an invalid config.
+  Relocator(Scene scene, const RelocationConfig& config);
+
+  RelocationResult relocate(std::span<const Observation> observations) const;
+
+  const Scene& scene() const { return scene_; }
+  const RelocationConfig& config() const { return config_; }
+
+ private:
+  Scene scene_;
+  RelocationConfig config_;
+  std::vector<Face> faces_;
+  // neighbours_[f]: (distance between shapes, face) for faces within reach, nearest first.
+  std::vector<std::vector<std::pair<double, int>>> neighbours_;
+};
+
+}  // namespace echoloc

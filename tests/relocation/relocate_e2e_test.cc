@@ -1,0 +1,89 @@
+// End to end: seeded random true poses in small maps, B21 scans simulated with 1 cm noise and
+// dropped returns, relocated from scratch; the top solution must be the truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "data/observations.h"
+#include "data/rings.h"
+#include "data/simulator.h"
+#include "relocation/relocate.h"
+#include "support/scenes.h"
+
+namespace echoloc {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+bool near_pose(const Pose2& a, const Pose2& b, double xy, double theta) {
+  return std::hypot(a.x - b.x, a.y - b.y) <= xy && std::abs(wrap_angle(a.theta - b.theta)) <= theta;
+}
+
+// One scan as observations (sensor poses = the ring's mounting poses).
+std::vector<Observation> scan_observations(const std::vector<Pose2>& ring, const std::vector<std::optional<double>>& ranges) {
+  std::vector<Observation> obs;
+  for (std::size_t i = 0; i < ring.size(); ++i)
+    if (ranges[i]) obs.push_back({ring[i], *ranges[i], 0, static_cast<int>(i), 0.0});
+  return obs;
+}
+
+struct Outcome {
+  int trials = 0, top1 = 0, any = 0;
+};
+
+Outcome run(const testing::TestScene& scene, int trials, unsigned seed, Pose2 (*twin)(const Pose2&) = nullptr,
+            int* twin_found = nullptr) {
+  const Scene s = make_scene(scene.map);
+  RelocationConfig config;
+  const Relocator relocator(s, config);
+  const std::vector<Pose2> ring = ring_b21();
+  SimulatorConfig sim;
+  sim.dropout = 0.1;
+  std::mt19937_64 rng(seed);
+  Outcome out;
+  for (int t = 0; t < trials; ++t) {
+    const Pose2 truth = testing::random_pose(scene, rng);
+    const auto ranges = simulate_scan(s, ring, truth, sim, rng);
+    const auto obs = scan_observations(ring, ranges);
+    const RelocationResult r = relocator.relocate(obs);
+    ++out.trials;
+    bool top = !r.solutions.empty() && near_pose(r.solutions[0].pose, truth, 0.10, 5 * kDeg);
+    bool any = false, twin_hit = false;
+    for (const Solution& sol : r.solutions) {
+      any = any || near_pose(sol.pose, truth, 0.10, 5 * kDeg);
+      if (twin) twin_hit = twin_hit || near_pose(sol.pose, twin(truth), 0.10, 5 * kDeg);
+    }
+    if (twin_found && any && twin_hit) ++*twin_found;
+    out.top1 += top;
+    out.any += any;
+    if (!any && std::getenv("ECHOLOC_VERBOSE")) {
+      std::printf("miss truth %.2f %.2f %.1f  echoes %zu  sols %zu", truth.x, truth.y, truth.theta / kDeg, obs.size(), r.solutions.size());
+      if (!r.solutions.empty()) std::printf("  best %.2f %.2f %.1f K=%d", r.solutions[0].pose.x, r.solutions[0].pose.y, r.solutions[0].pose.theta / kDeg, r.solutions[0].matches);
+      std::printf("\n");
+    }
+  }
+  return out;
+}
+
+TEST(RelocateEndToEnd, LRoomWithPillarAndDisplayCase) {
+  const Outcome o = run(testing::l_room(), 50, 11);
+  EXPECT_GE(o.top1, 48) << "top-1 " << o.top1 << "/" << o.trials << ", any " << o.any;
+}
+
+TEST(RelocateEndToEnd, CorridorWithDoorRecesses) {
+  const Outcome o = run(testing::corridor(), 50, 12);
+  EXPECT_GE(o.top1, 48) << "top-1 " << o.top1 << "/" << o.trials << ", any " << o.any;
+}
+
+TEST(RelocateEndToEnd, RectangleReturnsTruthAndItsTwin) {
+  const double w = 5.0, h = 3.5;
+  static const auto twin = [](const Pose2& p) { return Pose2{5.0 - p.x, 3.5 - p.y, wrap_angle(p.theta + std::numbers::pi)}; };
+  int both = 0;
+  const Outcome o = run(testing::rectangle_room(w, h), 50, 13, +twin, &both);
+  EXPECT_GE(both, 48) << "truth and twin both in " << both << "/" << o.trials << " (truth in " << o.any << ")";
+}
+
+}  // namespace
+}  // namespace echoloc

@@ -1,0 +1,114 @@
+#include "support/scenes.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "maps/derive.h"
+
+namespace echoloc::testing {
+namespace {
+
+using V = Eigen::Vector2d;
+
+void add(std::vector<Feature>& to, const std::vector<Feature>& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+TestScene finish(std::string name, std::vector<Feature> walls, std::vector<Feature> extra,
+                 std::vector<Eigen::AlignedBox2d> free) {
+  FeatureMap m{std::move(name), std::move(walls)};
+  m = derive_corners_and_edges(m);
+  add(m.features, extra);
+  return {std::move(m), std::move(free)};
+}
+
+// Clockwise box: an obstacle whose free space is outside.
+std::vector<Feature> obstacle_box(V lo, V hi) {
+  return polygon_walls({lo, V(lo.x(), hi.y()), hi, V(hi.x(), lo.y())});
+}
+
+double distance_to(const Target& t, const V& p) {
+  if (t.type == TargetType::Cylinder) return (p - t.a).norm() - t.radius;
+  if (t.type != TargetType::Plane) return 1e9;
+  const V ab = t.b - t.a;
+  const double u = std::clamp((p - t.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (t.a + u * ab - p).norm();
+}
+
+}  // namespace
+
+TestScene rectangle_room(double w, double h) {
+  return finish("rectangle", polygon_walls({V(0, 0), V(w, 0), V(w, h), V(0, h)}), {},
+                {Eigen::AlignedBox2d(V(0, 0), V(w, h))});
+}
+
+TestScene l_room() {
+  std::vector<Feature> walls = polygon_walls({V(0, 0), V(8, 0), V(8, 4), V(4, 4), V(4, 7), V(0, 7)});
+  add(walls, obstacle_box(V(5.5, 1.2), V(6.7, 2.0)));  // the display case
+  return finish("l-room", walls, {{Target::cylinder(V(2.0, 2.2), 0.25), {}}},
+                {Eigen::AlignedBox2d(V(0, 0), V(8, 4)), Eigen::AlignedBox2d(V(0, 4), V(4, 7))});
+}
+
+TestScene corridor(double length, unsigned seed) {
+  const double width = 2.2, depth = 0.35;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> gap(1.5, 4.5), door(0.8, 1.6);
+  // Recess intervals [x0, x1] along each side, irregular so no stretch repeats exactly.
+  auto recesses = [&] {
+    std::vector<std::pair<double, double>> r;
+    for (double x = gap(rng); x + 2.0 < length; x += gap(rng)) {
+      const double w = door(rng);
+      r.emplace_back(x, x + w);
+      x += w;
+    }
+    return r;
+  };
+  const auto bottom = recesses(), top = recesses();
+  std::vector<V> v{V(0, 0)};
+  for (auto [x0, x1] : bottom) {
+    v.insert(v.end(), {V(x0, 0), V(x0, -depth), V(x1, -depth), V(x1, 0)});
+  }
+  v.insert(v.end(), {V(length, 0), V(length, width)});
+  for (auto it = top.rbegin(); it != top.rend(); ++it) {
+    const double x0 = length - it->second, x1 = length - it->first;  // mirrored positions
+    v.insert(v.end(), {V(x1, width), V(x1, width + depth), V(x0, width + depth), V(x0, width)});
+  }
+  v.push_back(V(0, width));
+  return finish("corridor", polygon_walls(v), {}, {Eigen::AlignedBox2d(V(0, 0), V(length, width))});
+}
+
+TestScene gallery() {
+  std::vector<Feature> walls = polygon_walls({V(0, 0), V(10, 0), V(10, 10), V(0, 10)});
+  add(walls, obstacle_box(V(2.0, 6.5), V(3.6, 7.3)));
+  add(walls, obstacle_box(V(6.8, 2.2), V(7.4, 3.9)));
+  std::vector<Feature> pillars;
+  for (V c : {V(3.3, 3.3), V(6.7, 3.3), V(3.3, 5.0), V(6.7, 6.7)}) pillars.push_back({Target::cylinder(c, 0.3), {}});
+  return finish("gallery", walls, pillars, {Eigen::AlignedBox2d(V(0, 0), V(10, 10))});
+}
+
+Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance) {
+  std::uniform_int_distribution<std::size_t> which(0, scene.free.size() - 1);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (;;) {
+    const Eigen::AlignedBox2d& box = scene.free[which(rng)];
+    const V p = box.min() + box.sizes().cwiseProduct(V(unit(rng), unit(rng)));
+    const double theta = (2.0 * unit(rng) - 1.0) * std::numbers::pi;
+    bool clear = true;
+    for (const Feature& f : scene.map.features) clear = clear && distance_to(f.target, p) >= clearance;
+    // Inside a display case: every box obstacle is listed as walls; reject points enclosed by
+    // walls on all four sides by casting a ray and counting crossings of obstacle walls.
+    if (clear) {
+      int crossings = 0;
+      for (const Feature& f : scene.map.features) {
+        const Target& t = f.target;
+        if (t.type != TargetType::Plane) continue;
+        if ((t.a.y() > p.y()) != (t.b.y() > p.y())) {
+          const double x = t.a.x() + (p.y() - t.a.y()) * (t.b.x() - t.a.x()) / (t.b.y() - t.a.y());
+          if (x > p.x()) ++crossings;
+        }
+      }
+      clear = crossings % 2 == 1;  // inside the outer boundary and outside every obstacle
+    }
+    if (clear) return {p.x(), p.y(), theta};
+  }
+}
+
+}  // namespace echoloc::testing

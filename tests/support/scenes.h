@@ -1,0 +1,31 @@
+#pragma once
+// Small maps for tests and benchmarks, built from wall polygons with corners and edges derived
+// (maps/derive.h), and seeded random poses in their free space.
+#include <Eigen/Geometry>
+#include <random>
+#include <vector>
+
+#include "geometry/pose2.h"
+#include "maps/feature_map.h"
+
+namespace echoloc::testing {
+
+struct TestScene {
+  FeatureMap map;
+  std::vector<Eigen::AlignedBox2d> free;  // boxes covering the free space to sample poses from
+};
+
+// A w x h rectangular room (two-fold symmetric: a pose and its 180-degree twin look alike).
+TestScene rectangle_room(double w = 5.0, double h = 3.5);
+// An 8 m x 7 m L-shaped room with a pillar (cylinder) and a display case (a box obstacle).
+TestScene l_room();
+// A corridor `length` long and 2.2 m wide with irregular door recesses on both sides, closed
+// at both ends. About 3.3 features per metre (~200 for 60 m).
+TestScene corridor(double length = 14.0, unsigned seed = 7);
+// A 10 m x 10 m gallery with four pillars and two display cases (the thesis's Museum).
+TestScene gallery();
+
+// A uniformly drawn pose in the free space, at least `clearance` from every wall and obstacle.
+Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance = 0.45);
+
+}  // namespace echoloc::testing
