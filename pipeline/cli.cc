@@ -1,0 +1,213 @@
+#include "pipeline/cli.h"
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "geometry/errors.h"
+#include "maps/derive.h"
+#include "maps/feature_map.h"
+#include "pipeline/options.h"
+#include "pipeline/result_json.h"
+#include "relocation/align.h"
+#include "relocation/relocate.h"
+
+namespace echoloc {
+namespace po = boost::program_options;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// A usage error: bad or missing options (exit status 2).
+struct UsageError : Error {
+  using Error::Error;
+};
+
+struct Context {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+// Parses args against `desc`; prints help and returns false for --help.
+bool parse(const std::string& usage, po::options_description& desc, const std::vector<std::string>& args,
+           po::variables_map& vm, Context& ctx) {
+  desc.add_options()("help,h", "show this help");
+  po::store(po::command_line_parser(args).options(desc).run(), vm);
+  if (vm.count("help")) {
+    ctx.out << "usage: " << usage << "\n\n" << desc << "\n";
+    return false;
+  }
+  po::notify(vm);
+  return true;
+}
+
+std::string required(const po::variables_map& vm, const char* name) {
+  if (!vm.count(name)) throw UsageError(std::string("missing --") + name);
+  return vm[name].as<std::string>();
+}
+
+int relocate(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  po::options_description desc("echoloc relocate");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
+      ("frame", po::value<int>(), "relocate from the single scan of frame K")
+      ("frames", po::value<std::string>(), "A:B: relocate from frames A..B with their odometry (pose at B)");
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc relocate --map M --log L (--frame K | --frames A:B) [options]", desc, args, vm, ctx)) return 0;
+  if (vm.count("frame") == vm.count("frames")) throw UsageError("give exactly one of --frame K or --frames A:B");
+  const FeatureMap map = read_map(required(vm, "map"));
+  const SonarLog log = read_log(required(vm, "log"));
+  const FrameRange range = vm.count("frame") ? FrameRange{vm["frame"].as<int>(), vm["frame"].as<int>()}
+                                             : parse_frames(vm["frames"].as<std::string>());
+  if (range.first < 0) throw UsageError("--frame must be zero or more");
+  const Relocator relocator(make_scene(map), ro.config(vm, log));
+  const std::vector<Observation> obs = observations(log, range.first, range.last);
+  const auto started = Clock::now();
+  const RelocationResult result = relocator.relocate(obs);
+  ctx.out << result_json(range.first, range.last, result, ms_since(started), map, obs).dump() << "\n";
+  return 0;
+}
+
+int batch(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  po::options_description desc("echoloc batch");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
+      ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
+      ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
+      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx)) return 0;
+  const int window = vm["window"].as<int>(), stride = vm["stride"].as<int>();
+  if (window < 1) throw UsageError("--window must be at least 1");
+  if (stride < 1) throw UsageError("--stride must be at least 1");
+  const FeatureMap map = read_map(required(vm, "map"));
+  const SonarLog log = read_log(required(vm, "log"));
+  const Relocator relocator(make_scene(map), ro.config(vm, log));
+  const std::string out_path = vm["out"].as<std::string>();
+  std::ofstream file;
+  if (out_path != "-") {
+    file.open(out_path);
+    if (!file) throw InputError(out_path + ": cannot open for writing");
+  }
+  std::ostream& out = out_path == "-" ? ctx.out : file;
+  const int frames = static_cast<int>(log.frames.size());
+  if (window > frames) throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
+  for (int last = window - 1; last < frames; last += stride) {
+    const int first = last - window + 1;
+    const std::vector<Observation> obs = observations(log, first, last);
+    const auto started = Clock::now();
+    const RelocationResult result = relocator.relocate(obs);
+    out << result_json(first, last, result, ms_since(started), map, obs).dump() << "\n";
+  }
+  out.flush();
+  if (!out) throw InputError(out_path + ": write failed");
+  return 0;
+}
+
+int align_maps(const std::vector<std::string>& args, Context& ctx) {
+  AlignConfig ac;
+  po::options_description desc("echoloc align");
+  desc.add_options()("map", po::value<std::string>(), "global feature map M")
+      ("local", po::value<std::string>(), "local feature map N, in its own frame")
+      ("position-tolerance", po::value(&ac.position_tolerance)->default_value(ac.position_tolerance), "metres: features match this close")
+      ("min-matches", po::value(&ac.min_matches)->default_value(ac.min_matches), "N: fewest matched features")
+      ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
+      ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
+      ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)");
+  po::variables_map vm;
+  if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
+  const FeatureMap global = read_map(required(vm, "map"));
+  const FeatureMap local = read_map(required(vm, "local"));
+  const auto started = Clock::now();
+  const RelocationResult result = align(global, local, ac);
+  nlohmann::json j = result_json(0, 0, result, ms_since(started), global, {});
+  j.erase("first");
+  j.erase("last");
+  ctx.out << j.dump() << "\n";
+  return 0;
+}
+
+int map_command(const std::vector<std::string>& args, Context& ctx) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    ctx.out << "usage: echoloc map derive --map IN --out OUT\n\n"
+               "  derive   add the corners and edges where the map's walls meet\n";
+    if (args.empty()) throw UsageError("missing map subcommand (derive)");
+    return 0;
+  }
+  if (args[0] != "derive") throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive)");
+  po::options_description desc("echoloc map derive");
+  desc.add_options()("map", po::value<std::string>(), "input feature map")("out", po::value<std::string>(), "output feature map");
+  po::variables_map vm;
+  if (!parse("echoloc map derive --map IN --out OUT", desc, {args.begin() + 1, args.end()}, vm, ctx)) return 0;
+  const FeatureMap map = read_map(required(vm, "map"));
+  write_map(derive_corners_and_edges(map), required(vm, "out"));
+  return 0;
+}
+
+const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, Context&), const char*>>& commands() {
+  static const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, Context&), const char*>> c{
+      {"relocate", {relocate, "relocate from one scan (--frame K) or a segment (--frames A:B)"}},
+      {"batch", {batch, "relocate every segment of a log, one JSON line each"}},
+      {"align", {align_maps, "place a local feature map in a global one"}},
+      {"map", {map_command, "map tools: derive corners and edges from walls"}},
+  };
+  return c;
+}
+
+void overview(std::ostream& out) {
+  out << "usage: echoloc <command> [options]   (echoloc <command> --help for details)\n\ncommands:\n";
+  for (const auto& [name, entry] : commands()) out << "  " << name << std::string(10 - name.size(), ' ') << entry.second << "\n";
+}
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  Context ctx{out, err};
+  try {
+    if (argc < 2) {
+      overview(err);
+      return 2;
+    }
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help") {
+      overview(out);
+      return 0;
+    }
+    const auto it = commands().find(name);
+    if (it == commands().end()) throw UsageError("unknown command '" + name + "' (try echoloc --help)");
+    return it->second.first(std::vector<std::string>(argv + 2, argv + argc), ctx);
+  } catch (const UsageError& e) {
+    err << "echoloc: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const po::error& e) {
+    err << "echoloc: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const ConfigError& e) {
+    err << "echoloc: bad option: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    err << "echoloc: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    err << "echoloc: " << one_line(e.what()) << "\n";
+    return 1;
+  }
+}
+
+}  // namespace echoloc

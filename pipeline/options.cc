@@ -1,0 +1,67 @@
+#include "pipeline/options.h"
+
+#include <charconv>
+#include <numbers>
+
+#include "geometry/errors.h"
+
+namespace echoloc {
+namespace po = boost::program_options;
+
+po::options_description RelocationOptions::describe() {
+  po::options_description d("Relocation (Algorithm 1) options");
+  d.add_options()
+      ("range-tolerance", po::value(&c_.range_tolerance)->default_value(c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)")
+      ("beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "visibility angle beta, full width, degrees (Eq. 3.2)")
+      ("min-matches", po::value(&c_.min_matches)->default_value(c_.min_matches), "N: fewest matched returns for a solution")
+      ("delta", po::value(&c_.delta)->default_value(c_.delta), "Delta: keep solutions within Delta matches of the best")
+      ("cluster-xy", po::value(&c_.cluster_xy)->default_value(c_.cluster_xy), "x_e = y_e, metres: clustering tolerance")
+      ("cluster-theta-deg", po::value(&cluster_theta_deg_)->default_value(cluster_theta_deg_), "theta_e, degrees: clustering tolerance")
+      ("min-range", po::value<double>(), "metres; default: the log's min_range")
+      ("max-range", po::value<double>(), "metres; default: the log's max_range")
+      ("range-sigma", po::value(&c_.range_sigma)->default_value(c_.range_sigma), "metres: range residual weight in refinement")
+      ("angle-sigma-deg", po::value(&angle_sigma_deg_)->default_value(angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
+      ("loss", po::value(&loss_)->default_value(loss_), "robust loss on range residuals: none, huber or cauchy")
+      ("loss-scale", po::value(&c_.loss_scale)->default_value(c_.loss_scale), "robust loss scale, in range sigmas")
+      ("refine-rounds", po::value(&c_.refine_rounds)->default_value(c_.refine_rounds), "re-match and re-solve rounds in refinement")
+      ("unique-features", po::bool_switch(&c_.unique_features), "each feature explains at most one return")
+      ("max-solutions", po::value(&c_.max_solutions)->default_value(c_.max_solutions), "return at most this many solutions (0: all)")
+      ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)");
+  return d;
+}
+
+RelocationConfig RelocationOptions::config(const po::variables_map& vm, const SonarLog& log) const {
+  RelocationConfig c = c_;
+  constexpr double deg = std::numbers::pi / 180.0;
+  c.beta = beta_deg_ * deg;
+  c.cluster_theta = cluster_theta_deg_ * deg;
+  c.angle_sigma = angle_sigma_deg_ * deg;
+  if (loss_ == "none") c.loss = RobustLoss::None;
+  else if (loss_ == "huber") c.loss = RobustLoss::Huber;
+  else if (loss_ == "cauchy") c.loss = RobustLoss::Cauchy;
+  else throw ConfigError("--loss must be none, huber or cauchy, not '" + loss_ + "'");
+  c.min_range = vm.count("min-range") ? vm["min-range"].as<double>() : log.min_range;
+  c.max_range = vm.count("max-range") ? vm["max-range"].as<double>() : log.max_range;
+  c.validate();
+  return c;
+}
+
+FrameRange parse_frames(const std::string& text) {
+  auto number = [&](std::string_view s) {
+    int v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || v < 0)
+      throw ConfigError("frames '" + text + "' must be K or A:B with non-negative integers");
+    return v;
+  };
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) {
+    const int k = number(text);
+    return {k, k};
+  }
+  const FrameRange r{number(std::string_view(text).substr(0, colon)), number(std::string_view(text).substr(colon + 1))};
+  if (r.first > r.last) throw ConfigError("frames '" + text + "': the first frame comes after the last");
+  return r;
+}
+
+}  // namespace echoloc

@@ -1,0 +1,33 @@
+#pragma once
+// Command-line options for the library config structs: every field of RelocationConfig, with
+// its documented default, and the frame-range syntax A:B.
+#include <boost/program_options.hpp>
+#include <optional>
+#include <string>
+
+#include "data/sonar_log.h"
+#include "relocation/config.h"
+
+namespace echoloc {
+
+// Options bound to a RelocationConfig; angles are given in degrees on the command line.
+class RelocationOptions {
+ public:
+  boost::program_options::options_description describe();
+  // The config from the parsed options; range limits not given come from the log.
+  RelocationConfig config(const boost::program_options::variables_map& vm, const SonarLog& log) const;
+
+ private:
+  RelocationConfig c_;
+  double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, angle_sigma_deg_ = 1.0;
+  std::string loss_ = "huber";
+};
+
+struct FrameRange {
+  int first = 0, last = 0;
+};
+
+// "A:B" (inclusive) or a single frame index "K"; throws ConfigError on bad syntax.
+FrameRange parse_frames(const std::string& text);
+
+}  // namespace echoloc
