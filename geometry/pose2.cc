@@ -6,7 +6,11 @@
 namespace echoloc {
 
 double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);  // [-pi, pi]
+  constexpr double pi = std::numbers::pi;
+  if (a > -pi && a <= pi) return a;  // the common case, without a division
+  if (a > pi && a <= 3.0 * pi) return a - 2.0 * pi;
+  if (a > -3.0 * pi && a <= -pi) return a + 2.0 * pi;
+  a = std::remainder(a, 2.0 * pi);  // [-pi, pi]
   return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 

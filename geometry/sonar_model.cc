@@ -46,6 +46,12 @@ bool in_cone(double theta_s, double theta_t, double beta) {
 }
 
 Prediction target_geometry(const Eigen::Vector2d& s, const Target& t) {
+  Prediction p = reflection(s, t);
+  if (p.visible()) p.theta_t = std::atan2(p.point.y() - s.y(), p.point.x() - s.x());
+  return p;
+}
+
+Prediction reflection(const Eigen::Vector2d& s, const Target& t) {
   Prediction p;
   switch (t.type) {
     case TargetType::Plane: {
@@ -78,9 +84,7 @@ Prediction target_geometry(const Eigen::Vector2d& s, const Target& t) {
       break;
     }
   }
-  const Eigen::Vector2d v = p.point - s;
-  p.range = v.norm();
-  p.theta_t = std::atan2(v.y(), v.x());
+  p.range = (p.point - s).norm();
   return p;
 }
 

@@ -49,4 +49,7 @@ bool in_cone(double theta_s, double theta_t, double beta);
 // segment and wedge tests (exact predicates) but without the cone, range limits or occlusion.
 Prediction target_geometry(const Eigen::Vector2d& sensor, const Target& t);
 
+// target_geometry without theta_t (left 0): the search's hot path tests cones with vectors.
+Prediction reflection(const Eigen::Vector2d& sensor, const Target& t);
+
 }  // namespace echoloc

@@ -6,10 +6,6 @@
 namespace echoloc {
 namespace {
 
-Eigen::Vector2d rotate(double theta, const Eigen::Vector2d& v) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
 
 double point_segment_distance(const Eigen::Vector2d& x, const Eigen::Vector2d& a,
                               const Eigen::Vector2d& b) {
@@ -69,8 +65,8 @@ struct Constraint {
 };
 
 // Figs. 3-5 to 3-7: the robot-position constraint of echo e matched to face f at heading theta.
-Constraint position_constraint(const Echo& e, const Face& f, double theta) {
-  const Eigen::Vector2d offset = rotate(theta, e.s);
+Constraint position_constraint(const Echo& e, const Face& f, double c, double s) {
+  const Eigen::Vector2d offset(c * e.s.x() - s * e.s.y(), s * e.s.x() + c * e.s.y());
   if (f.is_plane()) return {true, {f.n, f.c + e.range - f.n.dot(offset)}, {}};
   return {false, {}, {f.p - offset, e.range + f.radius}};
 }
@@ -81,8 +77,6 @@ Intersections intersect(const Constraint& a, const Constraint& b, double slack) 
   if (b.line) return intersect(b.l, a.c, slack);
   return intersect(a.c, b.c, slack);
 }
-
-double mean_angle(double a, double b) { return wrap_angle(a + 0.5 * wrap_angle(b - a)); }
 
 }  // namespace
 
@@ -129,7 +123,8 @@ std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range
   for (int k = 0; k < static_cast<int>(obs.size()); ++k) {
     const Observation& o = obs[k];
     if (!(o.range >= min_range && o.range <= max_range)) continue;
-    echoes.push_back({o.sensor.translation(), o.sensor.theta, o.range, k});
+    echoes.push_back({o.sensor.translation(), o.sensor.theta,
+                      {std::cos(o.sensor.theta), std::sin(o.sensor.theta)}, o.range, k});
   }
   return echoes;
 }
@@ -146,53 +141,79 @@ bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Fa
   return locus_distance(locus(e1, f1), locus(e2, f2)) <= spacing + 2.0 * config.range_tolerance;
 }
 
-double heading_towards(const Echo& e, const Face& f, const Eigen::Vector2d& P, double theta) {
-  if (f.is_plane()) return wrap_angle(f.alpha - e.heading);
-  const Eigen::Vector2d d = f.p - (P + rotate(theta, e.s));
-  return wrap_angle(std::atan2(d.y(), d.x()) - e.heading);
+namespace {
+
+// Headings as unit vectors (cos, sin) so the trial heading needs no trigonometry: products
+// add angles, conj subtracts them, and a normalised sum is the circular mean.
+using Heading = Eigen::Vector2d;
+Heading times(const Heading& a, const Heading& b) { return {a.x() * b.x() - a.y() * b.y(), a.x() * b.y() + a.y() * b.x()}; }
+Heading conj(const Heading& a) { return {a.x(), -a.y()}; }
+
+// The robot heading at which sensor e looks straight at face f from robot position P, the
+// sensor's offset turned by the current heading estimate H.
+Heading heading_towards(const Echo& e, const Face& f, const Eigen::Vector2d& P, const Heading& H) {
+  if (f.is_plane()) return times(Heading(-f.n), conj(e.u));
+  const Eigen::Vector2d d = f.p - (P + times(H, e.s));
+  return times(d.normalized(), conj(e.u));
 }
+
+Intersections positions_at(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const Heading& H,
+                           double slack) {
+  return intersect(position_constraint(e1, f1, H.x(), H.y()), position_constraint(e2, f2, H.x(), H.y()), slack);
+}
+
+}  // namespace
 
 int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                        const RelocationConfig& config, TrialPose out[2]) {
-  const double slack = config.range_tolerance;
+  const double slack = config.range_tolerance, agree = std::cos(config.beta);
+  int n = 0;
+  auto emit = [&](const Eigen::Vector2d& P, const Heading& H) { out[n++] = {P, std::atan2(H.y(), H.x())}; };
+  if (f1.is_plane() && f2.is_plane()) {
+    // The heading follows from the two normals (the binary angle constraint held); the two
+    // lines meet in one point.
+    const Heading H = (heading_towards(e1, f1, {}, {}) + heading_towards(e2, f2, {}, {})).normalized();
+    const Intersections x = positions_at(e1, f1, e2, f2, H, slack);
+    for (int k = 0; k < x.count; ++k) emit(x.p[k], H);
+    return n;
+  }
   // Initial positions and headings. With a plane the heading follows from its normal. Without,
   // assume each sensor looks straight at its target: the target is then at the robot-frame
-  // point z = s + (R + r) u(theta_s), so P is on the circle |P - q| = |z| whatever the heading.
+  // point z = s + (R + r) u, so P is on the circle |P - q| = |z| whatever the heading.
   Intersections start;
-  double start_theta[2] = {0, 0};
+  Heading start_heading[2];
   if (f1.is_plane() || f2.is_plane()) {
-    double theta = f1.is_plane() ? f1.alpha - e1.heading : f2.alpha - e2.heading;
-    if (f1.is_plane() && f2.is_plane()) theta = mean_angle(theta, f2.alpha - e2.heading);
-    start = intersect(position_constraint(e1, f1, theta), position_constraint(e2, f2, theta), slack);
-    start_theta[0] = start_theta[1] = theta;
+    const Heading H = f1.is_plane() ? heading_towards(e1, f1, {}, {}) : heading_towards(e2, f2, {}, {});
+    start = positions_at(e1, f1, e2, f2, H, slack);
+    start_heading[0] = start_heading[1] = H;
   } else {
-    auto on_axis = [](const Echo& e, const Face& f) {
-      return Eigen::Vector2d(e.s + (e.range + f.radius) * Eigen::Vector2d(std::cos(e.heading), std::sin(e.heading)));
-    };
-    const Eigen::Vector2d z1 = on_axis(e1, f1), z2 = on_axis(e2, f2);
+    const Eigen::Vector2d z1 = e1.s + (e1.range + f1.radius) * e1.u, z2 = e2.s + (e2.range + f2.radius) * e2.u;
     start = intersect(Circle{f1.p, z1.norm()}, Circle{f2.p, z2.norm()}, slack);
     for (int k = 0; k < start.count; ++k) {
-      const Eigen::Vector2d d1 = f1.p - start.p[k], d2 = f2.p - start.p[k];
-      start_theta[k] = mean_angle(std::atan2(d1.y(), d1.x()) - std::atan2(z1.y(), z1.x()),
-                                  std::atan2(d2.y(), d2.x()) - std::atan2(z2.y(), z2.x()));
+      const Heading a = times((f1.p - start.p[k]).normalized(), conj(z1.normalized()));
+      const Heading b = times((f2.p - start.p[k]).normalized(), conj(z2.normalized()));
+      start_heading[k] = (a + b).normalized();
     }
   }
-  // Trial heading and position, refined together: theta from the bearings at P, P from the
-  // constraints at theta (two rounds are plenty: sensor offsets are small against ranges).
-  int n = 0;
+  // Trial heading: the mean of the headings at which each sensor looks straight at its target;
+  // they must agree within beta (Eq. 3.2 for both at one heading). Then P again at that heading.
   for (int k = 0; k < start.count; ++k) {
-    Eigen::Vector2d P = start.p[k];
-    double theta = start_theta[k];
-    bool ok = true;
-    for (int round = 0; round < 2 && ok; ++round) {
-      theta = mean_angle(heading_towards(e1, f1, P, theta), heading_towards(e2, f2, P, theta));
-      const Intersections x = intersect(position_constraint(e1, f1, theta), position_constraint(e2, f2, theta), slack);
-      ok = x.count > 0;
-      if (ok) P = (x.count == 2 && (x.p[1] - P).squaredNorm() < (x.p[0] - P).squaredNorm()) ? x.p[1] : x.p[0];
-    }
-    if (ok) out[n++] = {P, theta};
+    const Eigen::Vector2d P = start.p[k];
+    const Heading h1 = heading_towards(e1, f1, P, start_heading[k]), h2 = heading_towards(e2, f2, P, start_heading[k]);
+    if (h1.dot(h2) < agree) continue;
+    const Heading H = (h1 + h2).normalized();
+    const Intersections x = positions_at(e1, f1, e2, f2, H, slack);
+    if (x.count == 0) continue;
+    emit((x.count == 2 && (x.p[1] - P).squaredNorm() < (x.p[0] - P).squaredNorm()) ? x.p[1] : x.p[0], H);
   }
   return n;
+}
+
+PlacedPose::PlacedPose(const Pose2& p) : pose(p), P(p.x, p.y), c(std::cos(p.theta)), s(std::sin(p.theta)) {}
+
+double PlacedPose::offset(const Echo& e, const Eigen::Vector2d& v) const {
+  const Eigen::Vector2d a = axis(e);
+  return std::atan2(a.x() * v.y() - a.y() * v.x(), a.dot(v));
 }
 
 }  // namespace echoloc

@@ -44,6 +44,7 @@ double face_distance(const Face& a, const Face& b);
 struct Echo {
   Eigen::Vector2d s{0, 0};  // sensor position in the robot frame
   double heading = 0;       // sensor axis in the robot frame (theta_s relative to the robot)
+  Eigen::Vector2d u{1, 0};  // unit vector along that axis
   double range = 0;         // R
   int observation = 0;      // index into the observations
 };
@@ -59,6 +60,21 @@ std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range
 bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                         const RelocationConfig& config);
 
+// A robot pose with its rotation evaluated once, so that sensor positions, axes and cone
+// tests need no trigonometry.
+struct PlacedPose {
+  explicit PlacedPose(const Pose2& pose);
+  Eigen::Vector2d rotate(const Eigen::Vector2d& v) const { return {c * v.x() - s * v.y(), s * v.x() + c * v.y()}; }
+  Eigen::Vector2d sensor(const Echo& e) const { return P + rotate(e.s); }
+  Eigen::Vector2d axis(const Echo& e) const { return rotate(e.u); }
+  // Angle from sensor e's axis to direction v: theta_t - (theta + theta_s), in (-pi, pi].
+  double offset(const Echo& e, const Eigen::Vector2d& v) const;
+
+  Pose2 pose;
+  Eigen::Vector2d P;
+  double c, s;
+};
+
 struct TrialPose {
   Eigen::Vector2d position{0, 0};
   double theta = 0;
@@ -68,9 +84,5 @@ struct TrialPose {
 // constraints that miss by up to r_e still give their closest-approach point.
 int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                        const RelocationConfig& config, TrialPose out[2]);
-
-// The robot heading at which sensor e would look straight at face f from robot position P
-// (heading theta used for the sensor's offset): theta_t - theta_s.
-double heading_towards(const Echo& e, const Face& f, const Eigen::Vector2d& P, double theta);
 
 }  // namespace echoloc

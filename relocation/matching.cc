@@ -28,62 +28,76 @@ Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, d
 
 }  // namespace
 
-double Matcher::offset_of(const Pose2& robot, std::span<const Echo> echoes, const Match& m) const {
+double Matcher::offset_of(const PlacedPose& robot, std::span<const Echo> echoes, const Match& m) const {
   const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
-  const Prediction p = target_geometry(robot.transform(e->s), scene_.targets()[m.target]);
-  return wrap_angle(p.theta_t - robot.theta - e->heading);
+  const Eigen::Vector2d s = robot.sensor(*e);
+  return robot.offset(*e, reflection(s, scene_.targets()[m.target]).point - s);
 }
 
-bool Matcher::accept(const Pose2& robot, const Echo& e, const Candidate& c, HeadingInterval& h,
-                     std::vector<Match>& matches) const {
-  if (scene_.occluded(robot.transform(e.s), c.point, c.target)) return false;
+bool Matcher::candidate(const PlacedPose& robot, const Echo& e, int target, const HeadingInterval& h,
+                        Candidate& c) const {
+  const Eigen::Vector2d s = robot.sensor(e);
+  const Prediction p = reflection(s, scene_.targets()[target]);
+  if (!p.visible()) return false;
+  const double error = std::abs(p.range - e.range);
+  if (error > config_.range_tolerance) return false;  // Eq. 3.3
+  const double offset = robot.offset(e, p.point - s), half = 0.5 * config_.beta;
+  if (offset - half > h.hi || offset + half < h.lo) return false;  // Eq. 3.2 for no heading in h
+  c = {error, p.range, target, offset, p.point};
+  return true;
+}
+
+bool Matcher::visible(const PlacedPose& robot, const Echo& e, const Candidate& c) const {
+  return !scene_.occluded(robot.sensor(e), c.point, c.target);
+}
+
+void Matcher::accept(const Echo& e, const Candidate& c, HeadingInterval& h, std::vector<Match>& matches) const {
   const double half = 0.5 * config_.beta;
   h.lo = std::max(h.lo, c.offset - half);
   h.hi = std::min(h.hi, c.offset + half);
   matches.push_back({e.observation, c.target, e.range - c.predicted});
-  return true;
 }
 
-void Matcher::candidates(const Pose2& robot, const Echo& e, const HeadingInterval& h,
+void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h,
                          const std::vector<Match>& matches, std::vector<Candidate>& out) const {
   out.clear();
   const double half = 0.5 * config_.beta, re = config_.range_tolerance;
-  const Eigen::Vector2d s = robot.transform(e.s);
-  const double axis = robot.theta + e.heading;
+  const double axis = robot.pose.theta + e.heading;
   const double spread = h.bounded() ? half + std::max(std::abs(h.lo), std::abs(h.hi)) : std::numbers::pi;
   thread_local std::vector<int> near;
   near.clear();
-  scene_.query(sector_box(s, std::max(0.0, e.range - re), e.range + re, axis - spread, axis + spread), near);
+  scene_.query(sector_box(robot.sensor(e), std::max(0.0, e.range - re), e.range + re, axis - spread, axis + spread), near);
+  Candidate c;
   for (int t : near) {
     if (config_.unique_features &&
         std::any_of(matches.begin(), matches.end(), [t](const Match& m) { return m.target == t; }))
       continue;
-    const Prediction p = target_geometry(s, scene_.targets()[t]);
-    if (!p.visible()) continue;
-    const double error = std::abs(p.range - e.range);
-    if (error > re) continue;  // Eq. 3.3
-    const double offset = wrap_angle(p.theta_t - axis);
-    if (offset - half > h.hi || offset + half < h.lo) continue;  // Eq. 3.2 for no heading in h
-    out.push_back({error, p.range, t, offset, p.point});
+    if (candidate(robot, e, t, h, c)) out.push_back(c);
   }
   std::sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
     return a.error < b.error || (a.error == b.error && a.target < b.target);
   });
 }
 
-bool Matcher::feasible(const Pose2& robot, const Echo& e, int target, HeadingInterval& h,
+bool Matcher::feasible(const Pose2& pose, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
                        std::vector<Match>& matches) const {
-  const Eigen::Vector2d s = robot.transform(e.s);
-  const Prediction p = target_geometry(s, scene_.targets()[target]);
-  if (!p.visible() || std::abs(p.range - e.range) > config_.range_tolerance) return false;
-  const double offset = wrap_angle(p.theta_t - robot.theta - e.heading);
-  const double half = 0.5 * config_.beta;
-  if (offset - half > h.hi || offset + half < h.lo) return false;
-  return accept(robot, e, {std::abs(p.range - e.range), p.range, target, offset, p.point}, h, matches);
+  const PlacedPose robot(pose);
+  Candidate c1, c2;
+  if (!candidate(robot, e1, t1, h, c1)) return false;
+  HeadingInterval h1 = h;
+  accept(e1, c1, h1, matches);
+  if (!candidate(robot, e2, t2, h1, c2) || !visible(robot, e1, c1) || !visible(robot, e2, c2)) {
+    matches.clear();
+    return false;
+  }
+  accept(e2, c2, h1, matches);
+  h = h1;
+  return true;
 }
 
-bool Matcher::match_remaining(const Pose2& robot, std::span<const Echo> echoes, HeadingInterval& h,
+bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, HeadingInterval& h,
                               std::vector<Match>& matches, int needed) const {
+  const PlacedPose robot(pose);
   thread_local std::vector<Candidate> found;
   int left = static_cast<int>(echoes.size());
   for (const Echo& e : echoes) {
@@ -93,23 +107,28 @@ bool Matcher::match_remaining(const Pose2& robot, std::span<const Echo> echoes, 
     if (!used) {
       candidates(robot, e, h, matches, found);
       for (const Candidate& c : found)
-        if (accept(robot, e, c, h, matches)) break;
+        if (visible(robot, e, c)) {
+          accept(e, c, h, matches);
+          break;
+        }
     }
     if (static_cast<int>(matches.size()) + left < needed) return false;
   }
   return static_cast<int>(matches.size()) >= needed;
 }
 
-double Matcher::trial_heading_offset(const Pose2& robot, std::span<const Echo> echoes,
+double Matcher::trial_heading_offset(const Pose2& pose, std::span<const Echo> echoes,
                                      const std::vector<Match>& matches, const HeadingInterval& h) const {
+  const PlacedPose robot(pose);
   std::vector<double> offsets;
   for (const Match& m : matches) offsets.push_back(offset_of(robot, echoes, m));
   const double mean = offsets.empty() ? 0.0 : circular_mean(offsets);
   return h.empty() ? mean : std::clamp(mean, h.lo, h.hi);
 }
 
-HeadingInterval Matcher::heading_interval(const Pose2& robot, std::span<const Echo> echoes,
+HeadingInterval Matcher::heading_interval(const Pose2& pose, std::span<const Echo> echoes,
                                           const std::vector<Match>& matches) const {
+  const PlacedPose robot(pose);
   HeadingInterval h;
   const double half = 0.5 * config_.beta;
   for (const Match& m : matches) {

@@ -28,10 +28,11 @@ class Matcher {
  public:
   Matcher(const Scene& scene, const RelocationConfig& config) : scene_(scene), config_(config) {}
 
-  // Step 2: is the trial pose feasible for e:f? The target must be on its reflecting side
-  // (free side, segment, wedge), at range R within r_e, in the cone (Eq. 3.2) for some heading
-  // of `h` (which it narrows), and not occluded. On success appends the match.
-  bool feasible(const Pose2& robot, const Echo& e, int target, HeadingInterval& h,
+  // Step 2: is the trial pose feasible for its generating pairings e1:t1 and e2:t2? Each
+  // target must be on its reflecting side (free side, segment, wedge), at range R within r_e,
+  // in the cone (Eq. 3.2) for a common heading (h becomes the interval of such headings), and
+  // not occluded. On success `matches` holds the two pairings.
+  bool feasible(const Pose2& robot, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
                 std::vector<Match>& matches) const;
 
   // Step 3: predicted returns of the targets visible from `robot` matched to the echoes not yet
@@ -57,13 +58,15 @@ class Matcher {
     double offset; // robot heading offset at which the sensor looks straight at the target
     Eigen::Vector2d point;
   };
-  // All geometric candidates for echo e (range within r_e, cone meeting h), closest first.
-  void candidates(const Pose2& robot, const Echo& e, const HeadingInterval& h,
+  // The candidate e:target if it passes Eq. 3.3 and Eq. 3.2 for some heading in h (no occlusion).
+  bool candidate(const PlacedPose& robot, const Echo& e, int target, const HeadingInterval& h, Candidate& c) const;
+  // All geometric candidates for echo e, closest first.
+  void candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h,
                   const std::vector<Match>& matches, std::vector<Candidate>& out) const;
+  bool visible(const PlacedPose& robot, const Echo& e, const Candidate& c) const;
+  void accept(const Echo& e, const Candidate& c, HeadingInterval& h, std::vector<Match>& matches) const;
   // The robot heading offset at which the matched sensor looks straight at its target.
-  double offset_of(const Pose2& robot, std::span<const Echo> echoes, const Match& m) const;
-  bool accept(const Pose2& robot, const Echo& e, const Candidate& c, HeadingInterval& h,
-              std::vector<Match>& matches) const;
+  double offset_of(const PlacedPose& robot, std::span<const Echo> echoes, const Match& m) const;
 
   const Scene& scene_;
   const RelocationConfig& config_;

@@ -1,0 +1,311 @@
+#include "relocation/align_features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace echoloc::alignment {
+
+std::vector<Item> items_of(const FeatureMap& map) {
+  std::vector<Item> items;
+  items.reserve(map.features.size());
+  for (const Feature& f : map.features) {
+    Item it;
+    it.type = f.target.type;
+    it.a = f.target.a;
+    it.radius = f.target.radius;
+    if (it.plane()) {
+      it.b = f.target.b;
+      it.length = (it.b - it.a).norm();
+      if (it.length > 0.0) it.dir = (it.b - it.a) / it.length;
+    } else {
+      it.b = it.a;
+    }
+    items.push_back(it);
+  }
+  return items;
+}
+
+Rigid Rigid::of(const Pose2& pose) {
+  return {std::cos(pose.theta), std::sin(pose.theta), pose.translation()};
+}
+
+Pose2 Rigid::pose() const { return {t.x(), t.y(), std::atan2(s, c)}; }
+
+Item transformed(const Item& item, const Rigid& transform) {
+  Item out = item;
+  out.a = transform.apply(item.a);
+  if (item.plane()) {
+    out.b = transform.apply(item.b);
+    out.dir = transform.rotate(item.dir);
+  } else {
+    out.b = out.a;
+  }
+  return out;
+}
+
+Item transformed(const Item& item, const Pose2& pose) { return transformed(item, Rigid::of(pose)); }
+
+Tolerances::Tolerances(const AlignConfig& config)
+    : position(config.position_tolerance),
+      radius(config.radius_tolerance),
+      sin_angle(std::sin(config.angle_tolerance)),
+      corner_matches_edge(config.corner_matches_edge) {}
+
+double distance(const Eigen::Vector2d& p, const Item& s) {
+  if (!s.plane()) return (p - s.a).norm();
+  const double t = std::clamp((p - s.a).dot(s.dir), 0.0, s.length);
+  return (p - (s.a + t * s.dir)).norm();
+}
+
+namespace {
+
+bool segments_cross(const Item& u, const Item& v) {
+  const double d1 = cross(u.dir, v.a - u.a), d2 = cross(u.dir, v.b - u.a);
+  const double d3 = cross(v.dir, u.a - v.a), d4 = cross(v.dir, u.b - v.a);
+  return d1 * d2 < 0.0 && d3 * d4 < 0.0;
+}
+
+}  // namespace
+
+double distance(const Item& u, const Item& v) {
+  if (!u.plane()) return distance(u.a, v);
+  if (!v.plane()) return distance(v.a, u);
+  if (segments_cross(u, v)) return 0.0;
+  return std::min({distance(u.a, v), distance(u.b, v), distance(v.a, u), distance(v.b, u)});
+}
+
+double plane_match_score(const Item& l, const Item& g, double tol, double sin_angle) {
+  // Directions agree modulo pi: |sin| of the angle between the lines.
+  if (std::abs(cross(l.dir, g.dir)) > sin_angle) return -1.0;
+  const double perpendicular = std::abs(cross(g.dir, l.centre() - g.a));
+  if (perpendicular > tol) return -1.0;
+  // Overlap along the global line, the global segment widened by the tolerance.
+  const double s0 = (l.a - g.a).dot(g.dir), s1 = (l.b - g.a).dot(g.dir);
+  if (std::max(s0, s1) < -tol || std::min(s0, s1) > g.length + tol) return -1.0;
+  return perpendicular;
+}
+
+double match_residual(const Item& l, const Item& g) {
+  if (!l.plane()) return (l.a - g.a).norm();
+  const double da = cross(g.dir, l.a - g.a), db = cross(g.dir, l.b - g.a);
+  return std::sqrt(0.5 * (da * da + db * db));
+}
+
+// ---------------------------------------------------------------------------- GlobalIndex
+
+double excess(const Item& s, const Eigen::Vector2d& x) {
+  const double u = (x - s.a).dot(s.dir);
+  return std::max({0.0, -u, u - s.length});
+}
+
+Eigen::Vector2d line_intersection(const Item& u, const Item& v) {
+  return u.a + cross(v.a - u.a, v.dir) / cross(u.dir, v.dir) * u.dir;
+}
+
+PairKey pair_key(const Item& p, const Item& q) {
+  if (!p.plane() && !q.plane()) return {(p.a - q.a).norm(), 0.0};
+  if (p.plane() && q.plane()) {
+    const Eigen::Vector2d x = line_intersection(p, q);
+    return {excess(p, x), excess(q, x)};
+  }
+  const Item& point = p.plane() ? q : p;
+  const Item& plane = p.plane() ? p : q;
+  return {std::abs(cross(plane.dir, point.a - plane.a)), excess(plane, point.a)};
+}
+
+GlobalIndex::GlobalIndex(std::vector<Item> items, double pair_radius, double min_crossing_angle,
+                         double near, double min_cell)
+    : items_(std::move(items)) {
+  build_grid(near, min_cell);
+  build_pairs(pair_radius, min_crossing_angle);
+}
+
+void GlobalIndex::build_grid(double near, double min_cell) {
+  Eigen::AlignedBox2d bounds;
+  for (const Item& it : items_) {
+    bounds.extend(it.a);
+    bounds.extend(it.b);
+  }
+  bounds.min().array() -= near;
+  bounds.max().array() += near;
+  const Eigen::Vector2d size = bounds.sizes().cwiseMax(1e-9);
+  // Cells of at least min_cell, and no more cells than a few per feature (sparse, huge maps).
+  const double max_cells = 4.0 * double(items_.size()) + 64.0;
+  cell_size_ = std::max(min_cell, std::sqrt(size.x() * size.y() / max_cells));
+  cell_size_ = std::max({cell_size_, size.x() / 4096.0, size.y() / 4096.0});
+  origin_ = bounds.min();
+  nx_ = int(std::floor(size.x() / cell_size_)) + 1;  // the maximum lies inside the last cell
+  ny_ = int(std::floor(size.y() / cell_size_)) + 1;
+
+  // The cells each item occupies: those coming within `near` of it (for a plane, the cells
+  // whose centre is within half a diagonal + near of the segment: a superset).
+  std::vector<std::pair<int, int>> entries;  // (cell, item)
+  for (int i = 0; i < int(items_.size()); ++i) {
+    const Item& it = items_[i];
+    Eigen::Array2i lo, hi;
+    Eigen::AlignedBox2d box(it.a.cwiseMin(it.b), it.a.cwiseMax(it.b));
+    box.min().array() -= near;
+    box.max().array() += near;
+    cell_range(box, lo, hi);
+    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
+      for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+        const Eigen::Vector2d centre = origin_ + cell_size_ * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+        if (it.plane() && distance(centre, it) > 0.7072 * cell_size_ + near) continue;
+        entries.emplace_back(iy * nx_ + ix, i);
+      }
+    }
+  }
+  std::sort(entries.begin(), entries.end());
+  cell_start_.assign(std::size_t(nx_) * ny_ + 1, 0);
+  for (const auto& e : entries) ++cell_start_[e.first + 1];
+  for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
+  cell_items_.resize(entries.size());
+  for (std::size_t k = 0; k < entries.size(); ++k) cell_items_[k] = entries[k].second;
+}
+
+bool GlobalIndex::cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo,
+                             Eigen::Array2i& hi) const {
+  const Eigen::Array2d l = (box.min() - origin_).array() / cell_size_;
+  const Eigen::Array2d h = (box.max() - origin_).array() / cell_size_;
+  if (h.x() < 0.0 || h.y() < 0.0 || l.x() >= nx_ || l.y() >= ny_) {
+    lo = {0, 0};
+    hi = {-1, -1};
+    return false;
+  }
+  lo = {std::max(0, int(std::floor(l.x()))), std::max(0, int(std::floor(l.y())))};
+  hi = {std::min(nx_ - 1, int(std::floor(h.x()))), std::min(ny_ - 1, int(std::floor(h.y())))};
+  return true;
+}
+
+void GlobalIndex::build_pairs(double radius, double min_crossing_angle) {
+  const double sin_crossing = std::sin(min_crossing_angle);
+  std::vector<int> seen(items_.size(), -1);
+  for (int p = 0; p < int(items_.size()); ++p) {
+    const Item& it = items_[p];
+    Eigen::AlignedBox2d box(it.a.cwiseMin(it.b), it.a.cwiseMax(it.b));
+    box.min().array() -= radius;
+    box.max().array() += radius;
+    Eigen::Array2i lo, hi;
+    cell_range(box, lo, hi);
+    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
+      for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+        for (int q : cell(ix, iy)) {
+          if (q == p || seen[q] == p) continue;
+          seen[q] = p;
+          const Item& other = items_[q];
+          if (distance(it, other) > radius) continue;
+          if (it.plane() && other.plane() && std::abs(cross(it.dir, other.dir)) < sin_crossing) {
+            continue;
+          }
+          const PairKey k = pair_key(it, other);
+          tables_[4 * int(it.type) + int(other.type)].push_back(
+              {float(k.key), float(k.extra), p, q});
+        }
+      }
+    }
+  }
+  for (auto& table : tables_) {
+    std::sort(table.begin(), table.end(), [](const GlobalPair& u, const GlobalPair& v) {
+      return u.key < v.key || (u.key == v.key && (u.p < v.p || (u.p == v.p && u.q < v.q)));
+    });
+  }
+}
+
+// -------------------------------------------------------------------------------- Matcher
+
+Matcher::Matcher(const GlobalIndex& global, const std::vector<Item>& local,
+                 const Tolerances& tolerances)
+    : global_(global),
+      local_(local),
+      tolerances_(tolerances),
+      seen_(global.items().size(), 0u),
+      used_global_(global.items().size(), 0u),
+      used_local_(local.size(), 0u) {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int l = 0; l < int(local.size()); ++l) {
+      if (local[l].plane() == (pass == 1)) order_.push_back(l);
+    }
+  }
+}
+
+unsigned Matcher::next_stamp() {
+  if (++stamp_ == 0) {  // wrapped: forget every old stamp
+    std::fill(seen_.begin(), seen_.end(), 0u);
+    std::fill(used_global_.begin(), used_global_.end(), 0u);
+    std::fill(used_local_.begin(), used_local_.end(), 0u);
+    stamp_ = 1;
+  }
+  return stamp_;
+}
+
+void Matcher::candidates_of(int local, const Item& moved) {
+  const auto& globals = global_.items();
+  if (!moved.plane()) {  // one cell holds every global item within tolerance
+    const double tol2 = tolerances_.position * tolerances_.position;
+    for (int g : global_.near(moved.a)) {
+      const Item& global = globals[g];
+      if (!compatible(moved, global, tolerances_)) continue;
+      const double d2 = (moved.a - global.a).squaredNorm();
+      if (d2 <= tol2) candidates_.push_back({std::sqrt(d2), local, g});
+    }
+    return;
+  }
+  // A matching global plane comes near the local segment: within tolerance, plus what the
+  // angle tolerance allows at the segment's ends, plus the overlap slack. The cells of the
+  // segment's box widened by that (a superset).
+  const double margin = tolerances_.position + 0.5 * moved.length * tolerances_.sin_angle;
+  Eigen::AlignedBox2d box(moved.a.cwiseMin(moved.b), moved.a.cwiseMax(moved.b));
+  box.min().array() -= margin;
+  box.max().array() += margin;
+  Eigen::Array2i lo, hi;
+  global_.cell_range(box, lo, hi);
+  const unsigned stamp = next_stamp();
+  for (int iy = lo.y(); iy <= hi.y(); ++iy) {
+    for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+      for (int g : global_.cell(ix, iy)) {
+        if (seen_[g] == stamp) continue;
+        seen_[g] = stamp;
+        const double score = match_score(moved, globals[g], tolerances_);
+        if (score >= 0.0) candidates_.push_back({score, local, g});
+      }
+    }
+  }
+}
+
+std::vector<Match> Matcher::match(const Rigid& pose, int needed) {
+  candidates_.clear();
+  const int n = int(local_.size());
+  int misses = 0;
+  Item moved;
+  for (int l : order_) {
+    const std::size_t before = candidates_.size();
+    const Item& item = local_[l];
+    if (item.plane()) {
+      moved = transformed(item, pose);
+    } else {  // only the position moves
+      moved.type = item.type;
+      moved.radius = item.radius;
+      moved.a = pose.apply(item.a);
+    }
+    candidates_of(l, moved);
+    if (candidates_.size() == before && n - ++misses < needed) return {};
+  }
+  // One-to-one, nearest first.
+  std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& u, const Candidate& v) {
+    return u.score < v.score || (u.score == v.score && u.local < v.local);
+  });
+  const unsigned stamp = next_stamp();
+  std::vector<Match> assignment;
+  for (const Candidate& c : candidates_) {
+    if (used_local_[c.local] == stamp || used_global_[c.global] == stamp) continue;
+    used_local_[c.local] = used_global_[c.global] = stamp;
+    assignment.push_back({c.local, c.global, c.score});
+  }
+  if (int(assignment.size()) < needed) return {};
+  std::sort(assignment.begin(), assignment.end(),
+            [](const Match& u, const Match& v) { return u.observation < v.observation; });
+  return assignment;
+}
+
+}  // namespace echoloc::alignment

@@ -1,0 +1,76 @@
+#pragma once
+// Internal to relocation/align*.cc (and its tests): step 4 of map-vs-map alignment, the
+// least-squares refinement of the pose (x, y, theta) of the local map in the global frame from
+// matched features, with Ceres (autodiff, optional Huber loss).
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "geometry/pose2.h"
+
+namespace echoloc::alignment {
+
+// A local point feature p (corner, edge, cylinder centre) matched to the global point q.
+// With pose = (x, y, theta), R(theta) the rotation and t = (x, y):
+//   r = R(theta) * p + t - q                                           (2 residuals, metres)
+struct PointToPointError {
+  PointToPointError(const Eigen::Vector2d& p, const Eigen::Vector2d& q) : p(p), q(q) {}
+
+  template <typename T>
+  bool operator()(const T* pose, T* r) const {
+    using std::cos, std::sin;
+    const T c = cos(pose[2]), s = sin(pose[2]);
+    r[0] = c * p.x() - s * p.y() + pose[0] - q.x();
+    r[1] = s * p.x() + c * p.y() + pose[1] - q.y();
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+    return new ceres::AutoDiffCostFunction<PointToPointError, 2, 3>(new PointToPointError(p, q));
+  }
+
+  Eigen::Vector2d p, q;
+};
+
+// An endpoint e of a local plane matched to the global plane's line { x : n . x = c }, |n| = 1:
+//   r = n . (R(theta) * e + t) - c                                     (1 residual, metres)
+// Both endpoints of a local plane give one residual each, so the plane constrains its
+// direction and its offset but not the position along the wall.
+struct PointToLineError {
+  PointToLineError(const Eigen::Vector2d& e, const Eigen::Vector2d& n, double c)
+      : e(e), n(n), c(c) {}
+
+  template <typename T>
+  bool operator()(const T* pose, T* r) const {
+    using std::cos, std::sin;
+    const T cs = cos(pose[2]), sn = sin(pose[2]);
+    const T x = cs * e.x() - sn * e.y() + pose[0];
+    const T y = sn * e.x() + cs * e.y() + pose[1];
+    r[0] = n.x() * x + n.y() * y - c;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Eigen::Vector2d& e, const Eigen::Vector2d& n, double c) {
+    return new ceres::AutoDiffCostFunction<PointToLineError, 1, 3>(new PointToLineError(e, n, c));
+  }
+
+  Eigen::Vector2d e, n;
+  double c;
+};
+
+struct PointTerm {
+  Eigen::Vector2d local, global;
+};
+struct LineTerm {
+  Eigen::Vector2d endpoint;  // local frame
+  Eigen::Vector2d n;         // global line { x : n . x = c }
+  double c;
+};
+
+// Minimises the sum of rho(|r|^2) over all terms, starting at `initial`; rho is Huber with
+// scale `loss_scale` (metres), or the identity when loss_scale is 0. Silent; theta wrapped.
+Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points,
+                  const std::vector<LineTerm>& lines, double loss_scale);
+
+}  // namespace echoloc::alignment
