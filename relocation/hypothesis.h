@@ -60,10 +60,17 @@ std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range
 bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                         const RelocationConfig& config);
 
+struct TrialPose {
+  Eigen::Vector2d position{0, 0};
+  double theta = 0;
+  Eigen::Vector2d heading{1, 0};  // (cos theta, sin theta)
+};
+
 // A robot pose with its rotation evaluated once, so that sensor positions, axes and cone
 // tests need no trigonometry.
 struct PlacedPose {
   explicit PlacedPose(const Pose2& pose);
+  explicit PlacedPose(const TrialPose& trial);
   Eigen::Vector2d rotate(const Eigen::Vector2d& v) const { return {c * v.x() - s * v.y(), s * v.x() + c * v.y()}; }
   Eigen::Vector2d sensor(const Echo& e) const { return P + rotate(e.s); }
   Eigen::Vector2d axis(const Echo& e) const { return rotate(e.u); }
@@ -75,10 +82,6 @@ struct PlacedPose {
   double c, s;
 };
 
-struct TrialPose {
-  Eigen::Vector2d position{0, 0};
-  double theta = 0;
-};
 
 // generate_locations: the 0, 1 or 2 trial poses of the pairings e1:f1, e2:f2. Near-tangent
 // constraints that miss by up to r_e still give their closest-approach point.

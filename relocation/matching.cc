@@ -79,9 +79,8 @@ void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingIn
   });
 }
 
-bool Matcher::feasible(const Pose2& pose, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
+bool Matcher::feasible(const PlacedPose& robot, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
                        std::vector<Match>& matches) const {
-  const PlacedPose robot(pose);
   Candidate c1, c2;
   if (!candidate(robot, e1, t1, h, c1)) return false;
   HeadingInterval h1 = h;
@@ -99,19 +98,17 @@ bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, H
                               std::vector<Match>& matches, int needed) const {
   const PlacedPose robot(pose);
   thread_local std::vector<Candidate> found;
-  int left = static_cast<int>(echoes.size());
+  int left = static_cast<int>(echoes.size() - matches.size());  // echoes still to try
   for (const Echo& e : echoes) {
+    if (std::any_of(matches.begin(), matches.end(), [&](const Match& m) { return m.observation == e.observation; }))
+      continue;
     --left;
-    const bool used = std::any_of(matches.begin(), matches.end(),
-                                  [&](const Match& m) { return m.observation == e.observation; });
-    if (!used) {
-      candidates(robot, e, h, matches, found);
-      for (const Candidate& c : found)
-        if (visible(robot, e, c)) {
-          accept(e, c, h, matches);
-          break;
-        }
-    }
+    candidates(robot, e, h, matches, found);
+    for (const Candidate& c : found)
+      if (visible(robot, e, c)) {
+        accept(e, c, h, matches);
+        break;
+      }
     if (static_cast<int>(matches.size()) + left < needed) return false;
   }
   return static_cast<int>(matches.size()) >= needed;

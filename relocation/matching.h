@@ -32,7 +32,7 @@ class Matcher {
   // target must be on its reflecting side (free side, segment, wedge), at range R within r_e,
   // in the cone (Eq. 3.2) for a common heading (h becomes the interval of such headings), and
   // not occluded. On success `matches` holds the two pairings.
-  bool feasible(const Pose2& robot, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
+  bool feasible(const PlacedPose& robot, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
                 std::vector<Match>& matches) const;
 
   // Step 3: predicted returns of the targets visible from `robot` matched to the echoes not yet

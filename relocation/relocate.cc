@@ -96,7 +96,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
     // Step 2: removal of infeasible trial positions.
     HeadingInterval h;
     matches.clear();
-    if (!matcher.feasible(robot, e1, f1.target, e2, f2.target, h, matches)) return;
+    if (!matcher.feasible(PlacedPose(trial), e1, f1.target, e2, f2.target, h, matches)) return;
     ++result.stats.feasible_poses;
     // Step 3: matching of additional range values.
     if (!matcher.match_remaining(robot, echoes, h, matches, solutions.needed())) return;
