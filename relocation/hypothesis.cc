@@ -151,8 +151,11 @@ Heading conj(const Heading& a) { return {a.x(), -a.y()}; }
 
 // The robot heading at which sensor e looks straight at face f from robot position P, the
 // sensor's offset turned by the current heading estimate H.
+// For a plane this is fixed by its normal: theta = alpha - theta_s.
+Heading plane_heading(const Echo& e, const Face& f) { return times(Heading(-f.n), conj(e.u)); }
+
 Heading heading_towards(const Echo& e, const Face& f, const Eigen::Vector2d& P, const Heading& H) {
-  if (f.is_plane()) return times(Heading(-f.n), conj(e.u));
+  if (f.is_plane()) return plane_heading(e, f);
   const Eigen::Vector2d d = f.p - (P + times(H, e.s));
   return times(d.normalized(), conj(e.u));
 }
@@ -172,7 +175,7 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
   if (f1.is_plane() && f2.is_plane()) {
     // The heading follows from the two normals (the binary angle constraint held); the two
     // lines meet in one point.
-    const Heading H = (heading_towards(e1, f1, {}, {}) + heading_towards(e2, f2, {}, {})).normalized();
+    const Heading H = (plane_heading(e1, f1) + plane_heading(e2, f2)).normalized();
     const Intersections x = positions_at(e1, f1, e2, f2, H, slack);
     for (int k = 0; k < x.count; ++k) emit(x.p[k], H);
     return n;
@@ -183,7 +186,7 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
   Intersections start;
   Heading start_heading[2];
   if (f1.is_plane() || f2.is_plane()) {
-    const Heading H = f1.is_plane() ? heading_towards(e1, f1, {}, {}) : heading_towards(e2, f2, {}, {});
+    const Heading H = f1.is_plane() ? plane_heading(e1, f1) : plane_heading(e2, f2);
     start = positions_at(e1, f1, e2, f2, H, slack);
     start_heading[0] = start_heading[1] = H;
   } else {

@@ -69,7 +69,7 @@ struct TrialPose {
 // A robot pose with its rotation evaluated once, so that sensor positions, axes and cone
 // tests need no trigonometry.
 struct PlacedPose {
-  explicit PlacedPose(const Pose2& pose);
+  PlacedPose(const Pose2& pose);  // implicit: any pose can be placed
   explicit PlacedPose(const TrialPose& trial);
   Eigen::Vector2d rotate(const Eigen::Vector2d& v) const { return {c * v.x() - s * v.y(), s * v.x() + c * v.y()}; }
   Eigen::Vector2d sensor(const Echo& e) const { return P + rotate(e.s); }

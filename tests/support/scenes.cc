@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "maps/derive.h"
+#include "maps/free_space.h"
 
 namespace echoloc::testing {
 namespace {
@@ -23,14 +24,6 @@ TestScene finish(std::string name, std::vector<Feature> walls, std::vector<Featu
 // Clockwise box: an obstacle whose free space is outside.
 std::vector<Feature> obstacle_box(V lo, V hi) {
   return polygon_walls({lo, V(lo.x(), hi.y()), hi, V(hi.x(), lo.y())});
-}
-
-double distance_to(const Target& t, const V& p) {
-  if (t.type == TargetType::Cylinder) return (p - t.a).norm() - t.radius;
-  if (t.type != TargetType::Plane) return 1e9;
-  const V ab = t.b - t.a;
-  const double u = std::clamp((p - t.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (t.a + u * ab - p).norm();
 }
 
 }  // namespace
@@ -91,23 +84,7 @@ Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance
     const Eigen::AlignedBox2d& box = scene.free[which(rng)];
     const V p = box.min() + box.sizes().cwiseProduct(V(unit(rng), unit(rng)));
     const double theta = (2.0 * unit(rng) - 1.0) * std::numbers::pi;
-    bool clear = true;
-    for (const Feature& f : scene.map.features) clear = clear && distance_to(f.target, p) >= clearance;
-    // Inside a display case: every box obstacle is listed as walls; reject points enclosed by
-    // walls on all four sides by casting a ray and counting crossings of obstacle walls.
-    if (clear) {
-      int crossings = 0;
-      for (const Feature& f : scene.map.features) {
-        const Target& t = f.target;
-        if (t.type != TargetType::Plane) continue;
-        if ((t.a.y() > p.y()) != (t.b.y() > p.y())) {
-          const double x = t.a.x() + (p.y() - t.a.y()) * (t.b.x() - t.a.x()) / (t.b.y() - t.a.y());
-          if (x > p.x()) ++crossings;
-        }
-      }
-      clear = crossings % 2 == 1;  // inside the outer boundary and outside every obstacle
-    }
-    if (clear) return {p.x(), p.y(), theta};
+    if (is_free(scene.map, p, clearance)) return {p.x(), p.y(), theta};
   }
 }
 
