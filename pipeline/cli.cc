@@ -17,6 +17,7 @@
 #include "maps/derive.h"
 #include "maps/free_space.h"
 #include "maps/feature_map.h"
+#include "pipeline/evaluate.h"
 #include "pipeline/options.h"
 #include "pipeline/result_json.h"
 #include "relocation/align.h"
@@ -160,6 +161,50 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
   return 0;
 }
 
+int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  EvaluationConfig ec;
+  double success_theta_deg = ec.success_theta * 180.0 / std::numbers::pi;
+  po::options_description desc("echoloc evaluate");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
+      ("window", po::value(&ec.window)->default_value(ec.window), "W: frames per segment (1: single scans)")
+      ("stride", po::value(&ec.stride)->default_value(ec.stride), "S: frames between segment ends")
+      ("success-xy", po::value(&ec.success_xy)->default_value(ec.success_xy), "metres: a solution this close is correct")
+      ("success-theta-deg", po::value(&success_theta_deg)->default_value(success_theta_deg), "degrees: ... and this close in heading")
+      ("json", po::bool_switch(), "print the figures as JSON instead of a table");
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [options]", desc, args, vm, ctx)) return 0;
+  if (ec.window < 1 || ec.stride < 1) throw UsageError("--window and --stride must be at least 1");
+  if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0)) throw UsageError("--success-xy and --success-theta-deg must be positive");
+  ec.success_theta = success_theta_deg * std::numbers::pi / 180.0;
+  const std::string map_path = required(vm, "map"), log_path = required(vm, "log");
+  const FeatureMap map = read_map(map_path);
+  const SonarLog log = read_log(log_path);
+  const Relocator relocator(make_scene(map), ro.config(vm, log));
+  std::vector<SegmentOutcome> outcomes;
+  try {
+    outcomes = evaluate(relocator, log, ec);
+  } catch (const InputError& e) {
+    throw InputError(log_path + ": " + e.what());
+  }
+  const EvaluationSummary summary = summarize(outcomes);
+  if (vm["json"].as<bool>()) {
+    nlohmann::json j = summary_json(summary, outcomes);
+    j["map"] = map_path;
+    j["log"] = log_path;
+    j["window"] = ec.window;
+    j["stride"] = ec.stride;
+    ctx.out << j.dump() << "\n";
+  } else {
+    ctx.out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
+                                 std::to_string(ec.stride) + ")",
+                             summary);
+  }
+  return 0;
+}
+
 // Truth poses from a JSON file: [[x, y, theta], ...].
 std::vector<Pose2> read_poses(const std::string& path) {
   std::ifstream in(path);
@@ -234,6 +279,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"batch", {batch, "relocate every segment of a log, one JSON line each"}},
       {"align", {align_maps, "place a local feature map in a global one"}},
       {"map", {map_command, "map tools: derive corners and edges from walls"}},
+      {"evaluate", {evaluate_command, "relocate every segment of a log and score against its truth"}},
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
   };
   return c;
