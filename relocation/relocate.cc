@@ -12,7 +12,8 @@
 namespace echoloc {
 namespace {
 
-// Sensors of one robot are at most this far apart (a ring of radius 0.5 m).
+// Generating pairs use sensors at most this far apart (a ring of radius 0.5 m; in a segment,
+// frames less than about half a metre apart). The per-map neighbour lists rely on it.
 constexpr double kMaxSensorSpacing = 1.0;
 
 std::uint64_t assignment_key(std::vector<Match> matches) {
@@ -129,6 +130,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
     for (std::size_t j = i + 1; j < echoes.size() && result.complete; ++j) {
       const Echo& e1 = echoes[i];
       const Echo& e2 = echoes[j];
+      // Generating pairs come from sensors close together (one scan, or nearby frames of a
+      // segment); every observation is still matched in step 3.
+      if ((e1.s - e2.s).norm() > kMaxSensorSpacing) continue;
       const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
       for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
         for (const auto& [distance, q] : neighbours_[p]) {
