@@ -45,7 +45,7 @@ struct Context {
 bool parse(const std::string& usage, po::options_description& desc, const std::vector<std::string>& args,
            po::variables_map& vm, Context& ctx) {
   desc.add_options()("help,h", "show this help");
-  po::store(po::command_line_parser(args).options(desc).run(), vm);
+  po::store(po::command_line_parser(args).options(desc).positional({}).run(), vm);
   if (vm.count("help")) {
     ctx.out << "usage: " << usage << "\n\n" << desc << "\n";
     return false;
@@ -80,6 +80,7 @@ int relocate(const std::vector<std::string>& args, Context& ctx) {
   const auto started = Clock::now();
   const RelocationResult result = relocator.relocate(obs);
   ctx.out << result_json(range.first, range.last, result, ms_since(started), map, obs).dump() << "\n";
+  if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }
 
@@ -100,6 +101,8 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   const FeatureMap map = read_map(required(vm, "map"));
   const SonarLog log = read_log(required(vm, "log"));
   const Relocator relocator(make_scene(map), ro.config(vm, log));
+  const int frames = static_cast<int>(log.frames.size());
+  if (window > frames) throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
   const std::string out_path = vm["out"].as<std::string>();
   std::ofstream file;
   if (out_path != "-") {
@@ -107,9 +110,7 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
     if (!file) throw InputError(out_path + ": cannot open for writing");
   }
   std::ostream& out = out_path == "-" ? ctx.out : file;
-  const int frames = static_cast<int>(log.frames.size());
-  if (window > frames) throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
-  for (int last = window - 1; last < frames; last += stride) {
+  for (int last = window - 1; last < frames; last = last < frames - stride ? last + stride : frames) {
     const int first = last - window + 1;
     const std::vector<Observation> obs = observations(log, first, last);
     const auto started = Clock::now();
@@ -141,14 +142,15 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
   j.erase("first");
   j.erase("last");
   ctx.out << j.dump() << "\n";
+  if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }
 
 int map_command(const std::vector<std::string>& args, Context& ctx) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    if (args.empty()) throw UsageError("missing map subcommand (derive; try echoloc map --help)");
     ctx.out << "usage: echoloc map derive --map IN --out OUT\n\n"
                "  derive   add the corners and edges where the map's walls meet\n";
-    if (args.empty()) throw UsageError("missing map subcommand (derive)");
     return 0;
   }
   if (args[0] != "derive") throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive)");
@@ -202,6 +204,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
                                  std::to_string(ec.stride) + ")",
                              summary);
   }
+  if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }
 
@@ -301,10 +304,7 @@ std::string one_line(std::string s) {
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   Context ctx{out, err};
   try {
-    if (argc < 2) {
-      overview(err);
-      return 2;
-    }
+    if (argc < 2) throw UsageError("missing command (try echoloc --help)");
     const std::string name = argv[1];
     if (name == "--help" || name == "-h" || name == "help") {
       overview(out);
