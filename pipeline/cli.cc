@@ -15,6 +15,7 @@
 #include "data/rings.h"
 #include "data/simulator.h"
 #include "maps/derive.h"
+#include "maps/environments.h"
 #include "maps/free_space.h"
 #include "maps/feature_map.h"
 #include "pipeline/evaluate.h"
@@ -147,20 +148,34 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
 }
 
 int map_command(const std::vector<std::string>& args, Context& ctx) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    if (args.empty()) throw UsageError("missing map subcommand (derive; try echoloc map --help)");
-    ctx.out << "usage: echoloc map derive --map IN --out OUT\n\n"
-               "  derive   add the corners and edges where the map's walls meet\n";
+  if (args.empty()) throw UsageError("missing map subcommand (derive or make; try echoloc map --help)");
+  if (args[0] == "--help" || args[0] == "-h") {
+    ctx.out << "usage: echoloc map derive --map IN --out OUT\n"
+               "       echoloc map make --env NAME --out OUT\n\n"
+               "  derive   add the corners and edges where the map's walls meet\n"
+               "  make     write one of the shipped environments (";
+    for (const std::string& n : environment_names()) ctx.out << (n == environment_names().front() ? "" : ", ") << n;
+    ctx.out << ")\n";
     return 0;
   }
-  if (args[0] != "derive") throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive)");
-  po::options_description desc("echoloc map derive");
-  desc.add_options()("map", po::value<std::string>(), "input feature map")("out", po::value<std::string>(), "output feature map");
+  po::options_description desc("echoloc map " + args[0]);
   po::variables_map vm;
-  if (!parse("echoloc map derive --map IN --out OUT", desc, {args.begin() + 1, args.end()}, vm, ctx)) return 0;
-  const FeatureMap map = read_map(required(vm, "map"));
-  write_map(derive_corners_and_edges(map), required(vm, "out"));
-  return 0;
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "derive") {
+    desc.add_options()("map", po::value<std::string>(), "input feature map")("out", po::value<std::string>(), "output feature map");
+    if (!parse("echoloc map derive --map IN --out OUT", desc, rest, vm, ctx)) return 0;
+    const FeatureMap map = read_map(required(vm, "map"));
+    write_map(derive_corners_and_edges(map), required(vm, "out"));
+    return 0;
+  }
+  if (args[0] == "make") {
+    desc.add_options()("env", po::value<std::string>(), "environment name")("out", po::value<std::string>(), "output feature map");
+    if (!parse("echoloc map make --env NAME --out OUT", desc, rest, vm, ctx)) return 0;
+    const std::string out = required(vm, "out");
+    write_map(make_environment(required(vm, "env")).map, out);
+    return 0;
+  }
+  throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive or make)");
 }
 
 int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
@@ -281,7 +296,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"relocate", {relocate, "relocate from one scan (--frame K) or a segment (--frames A:B)"}},
       {"batch", {batch, "relocate every segment of a log, one JSON line each"}},
       {"align", {align_maps, "place a local feature map in a global one"}},
-      {"map", {map_command, "map tools: derive corners and edges from walls"}},
+      {"map", {map_command, "map tools: derive corners and edges from walls, make a shipped environment"}},
       {"evaluate", {evaluate_command, "relocate every segment of a log and score against its truth"}},
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
   };

@@ -16,6 +16,26 @@ namespace {
 // frames less than about half a metre apart). The per-map neighbour lists rely on it.
 constexpr double kMaxSensorSpacing = 1.0;
 
+// Returns beyond the pigeonhole bound still used to generate poses (see relocate()).
+constexpr std::size_t kSpareGenerators = 2;
+
+// The echoes reordered so that any first few are spread around the ring (bit-reversed index
+// order): pairs of the first returns then look in different directions and fix a pose well.
+std::vector<Echo> spread(std::vector<Echo> echoes) {
+  std::size_t bits = 0;
+  while ((std::size_t{1} << bits) < echoes.size()) ++bits;
+  auto reversed = [&](std::size_t k) {
+    std::size_t r = 0;
+    for (std::size_t b = 0; b < bits; ++b) r |= ((k >> b) & 1) << (bits - 1 - b);
+    return r;
+  };
+  std::vector<std::pair<std::size_t, Echo>> keyed;
+  for (std::size_t k = 0; k < echoes.size(); ++k) keyed.emplace_back(reversed(k), echoes[k]);
+  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 0; k < echoes.size(); ++k) echoes[k] = keyed[k].second;
+  return echoes;
+}
+
 std::uint64_t assignment_key(std::vector<Match> matches) {
   std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
     return a.observation != b.observation ? a.observation < b.observation : a.target < b.target;
@@ -84,7 +104,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   RelocationResult result;
-  const std::vector<Echo> echoes = make_echoes(observations, config_.min_range, config_.max_range);
+  const std::vector<Echo> echoes = spread(make_echoes(observations, config_.min_range, config_.max_range));
   const Matcher matcher(scene_, config_);
   SolutionSet solutions(config_);
   std::unordered_set<std::uint64_t> refined_assignments;
@@ -125,9 +145,15 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
   };
 
   // Step 1: every pair of returns with every pair of targets, pruned by binary constraints.
+  // Pigeonhole: a solution explains at least N of the m returns, so it misses at most m - N,
+  // and any m - N + 2 returns hold two of its own, which generate it. Once N has risen, pairs
+  // among the first m - N + 2 returns (plus spares, against ill-conditioned pairs) suffice.
+  const auto generators = [&] {
+    return std::min(echoes.size(), echoes.size() - std::min<std::size_t>(echoes.size(), solutions.needed()) + 2 + kSpareGenerators);
+  };
   long long since_clock = 0;
-  for (std::size_t i = 0; i + 1 < echoes.size() && result.complete; ++i) {
-    for (std::size_t j = i + 1; j < echoes.size() && result.complete; ++j) {
+  for (std::size_t i = 0; i + 1 < generators() && result.complete; ++i) {
+    for (std::size_t j = i + 1; j < generators() && result.complete; ++j) {
       const Echo& e1 = echoes[i];
       const Echo& e2 = echoes[j];
       // Generating pairs come from sensors close together (one scan, or nearby frames of a
