@@ -19,7 +19,9 @@ po::options_description RelocationOptions::describe() {
       ("cluster-theta-deg", po::value(&cluster_theta_deg_)->default_value(cluster_theta_deg_), "theta_e, degrees: clustering tolerance")
       ("min-range", po::value<double>(), "metres; default: the log's min_range")
       ("max-range", po::value<double>(), "metres; default: the log's max_range")
-      ("range-sigma", po::value(&c_.range_sigma)->default_value(c_.range_sigma), "metres: range residual weight in refinement")
+      ("range-sigma", po::value(&c_.range_sigma)->default_value(c_.range_sigma), "metres: range residual sigma at zero range, in refinement")
+      ("range-sigma-per-metre", po::value(&c_.range_sigma_per_metre)->default_value(c_.range_sigma_per_metre), "range residual sigma grows by this much per metre of range")
+      ("bearing-sigma-deg", po::value(&bearing_sigma_deg_)->default_value(bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement")
       ("angle-sigma-deg", po::value(&angle_sigma_deg_)->default_value(angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
       ("loss", po::value(&loss_)->default_value(loss_), "robust loss on range residuals: none, huber or cauchy")
       ("loss-scale", po::value(&c_.loss_scale)->default_value(c_.loss_scale), "robust loss scale, in range sigmas")
@@ -35,6 +37,7 @@ RelocationConfig RelocationOptions::config(const po::variables_map& vm, const So
   constexpr double deg = std::numbers::pi / 180.0;
   c.beta = beta_deg_ * deg;
   c.cluster_theta = cluster_theta_deg_ * deg;
+  c.bearing_sigma = bearing_sigma_deg_ * deg;
   c.angle_sigma = angle_sigma_deg_ * deg;
   if (loss_ == "none") c.loss = RobustLoss::None;
   else if (loss_ == "huber") c.loss = RobustLoss::Huber;

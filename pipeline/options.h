@@ -19,7 +19,7 @@ class RelocationOptions {
 
  private:
   RelocationConfig c_;
-  double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, angle_sigma_deg_ = 1.0;
+  double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, bearing_sigma_deg_ = 14.43, angle_sigma_deg_ = 1.0;
   std::string loss_ = "huber";
 };
 

@@ -28,6 +28,8 @@ void RelocationConfig::validate() const {
   require(finite(max_range) && max_range > min_range && max_range <= 1000.0, "max_range",
           "above min_range and at most 1000 m");
   require(finite(range_sigma) && range_sigma > 0.0, "range_sigma", "a positive number of metres");
+  require(finite(range_sigma_per_metre) && range_sigma_per_metre >= 0.0, "range_sigma_per_metre", "zero or more");
+  require(finite(bearing_sigma) && bearing_sigma > 0.0, "bearing_sigma", "a positive angle");
   require(finite(angle_sigma) && angle_sigma > 0.0, "angle_sigma", "a positive angle");
   require(finite(loss_scale) && loss_scale > 0.0, "loss_scale", "positive");
   require(refine_rounds >= 1 && refine_rounds <= 100, "refine_rounds", "between 1 and 100");

@@ -49,8 +49,8 @@ bool RangeCost::operator()(const T* pose, T* residual) const {
   return true;
 }
 
-BearingCost::BearingCost(const Echo& e, const ResidualTarget& t, double beta, double cone_sigma)
-    : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(beta / std::sqrt(12.0)), cone_sigma_(cone_sigma) {}
+BearingCost::BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma)
+    : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(bearing_sigma), cone_sigma_(cone_sigma) {}
 
 template <class T>
 bool BearingCost::operator()(const T* pose, T* residual) const {
@@ -70,8 +70,9 @@ ceres::CostFunction* RangeCost::Create(const Echo& e, const ResidualTarget& t, d
   return new ceres::AutoDiffCostFunction<RangeCost, 1, 3>(new RangeCost(e, t, sigma));
 }
 
-ceres::CostFunction* BearingCost::Create(const Echo& e, const ResidualTarget& t, double beta, double cone_sigma) {
-  return new ceres::AutoDiffCostFunction<BearingCost, 2, 3>(new BearingCost(e, t, beta, cone_sigma));
+ceres::CostFunction* BearingCost::Create(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma,
+                                         double cone_sigma) {
+  return new ceres::AutoDiffCostFunction<BearingCost, 2, 3>(new BearingCost(e, t, beta, bearing_sigma, cone_sigma));
 }
 
 Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std::vector<Match>& matches,
@@ -86,8 +87,8 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
     ceres::LossFunction* loss = nullptr;
     if (config.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(config.loss_scale);
     if (config.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(config.loss_scale);
-    problem.AddResidualBlock(RangeCost::Create(*e, t, config.range_sigma), loss, pose);
-    problem.AddResidualBlock(BearingCost::Create(*e, t, config.beta, config.angle_sigma), nullptr, pose);
+    problem.AddResidualBlock(RangeCost::Create(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range), loss, pose);
+    problem.AddResidualBlock(BearingCost::Create(*e, t, config.beta, config.bearing_sigma, config.angle_sigma), nullptr, pose);
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;

@@ -7,14 +7,15 @@
 //   range:  (R - R_hat(p)) / range_sigma,  R_hat = n . p - c         (plane face n . x = c)
 //                                          R_hat = |p - q| - r       (corner, edge: r = 0;
 //                                                                     cylinder: radius r)
-//   bearing: e / (beta / sqrt(12)),  e = wrap(theta + theta_s - theta_t)
+//   bearing: e / bearing_sigma,  e = wrap(theta + theta_s - theta_t)
 //   cone:    max(0, |e| - beta/2) / angle_sigma                           (Eq. 3.2)
 // with theta_t the bearing of the target from p. Ranges say little about heading: sensors on
 // a ring look along their own offset, so turning the robot moves them across their line of
-// sight. Heading comes from the cones: a return is heard from anywhere in its cone, so its
-// bearing is a measurement of theta_t with the spread of a uniform variable over beta
-// (beta / sqrt(12)); this is the thesis's "mean of the angle to each target", weighed against
-// the ranges. The cone term keeps every matched sensor within hearing of its target.
+// sight. Heading comes from the bearings: the thesis takes the trial angle as "the mean of the
+// angle to each target", and the bearing term does the same inside the least squares, weighed
+// against the ranges (which win where they carry heading, e.g. the long lever arms of a
+// segment's vantage points). The cone term keeps every matched sensor within hearing of its
+// target.
 #include <ceres/ceres.h>
 
 #include <span>
@@ -53,10 +54,11 @@ struct RangeCost {
 };
 
 struct BearingCost {
-  BearingCost(const Echo& e, const ResidualTarget& t, double beta, double cone_sigma);
+  BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma);
   template <class T>
   bool operator()(const T* pose, T* residual) const;
-  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, double beta, double cone_sigma);
+  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma,
+                                     double cone_sigma);
 
  private:
   Echo e_;

@@ -105,14 +105,14 @@ TEST(RangeCost, AutoDiffJacobianMatchesCentralDifferences) {
 }
 
 TEST(BearingCost, ResidualsAreBearingErrorAndConeExcess) {
-  const double beta = 50 * kDeg, sigma = 1 * kDeg;
+  const double beta = 50 * kDeg, sigma = 1 * kDeg, bearing_sigma = 3 * kDeg;
   const ResidualTarget wall = residual_target(Target::plane(V(0, 0), V(10, 0)), V(5, 5));  // theta_t = -90
   const Echo e = echo_of({0.26, 0.0, 0.0}, 2.0);  // the forward sensor
   for (double off : {0.0, 10.0, -20.0, 30.0, -40.0}) {
     const double x[3] = {5.0, 5.0, -0.5 * kPi + off * kDeg};
     double r[2] = {0, 0};
-    BearingCost(e, wall, beta, sigma)(x, r);
-    EXPECT_NEAR(r[0], off * kDeg / (beta / std::sqrt(12.0)), 1e-9) << off;
+    BearingCost(e, wall, beta, bearing_sigma, sigma)(x, r);
+    EXPECT_NEAR(r[0], off * kDeg / bearing_sigma, 1e-9) << off;
     EXPECT_NEAR(r[1], std::max(0.0, std::abs(off) - 25.0) * kDeg / sigma, 1e-9) << off;
   }
 }
@@ -122,7 +122,7 @@ TEST(BearingCost, AutoDiffJacobianMatchesCentralDifferencesAwayFromTheKink) {
   std::uniform_real_distribution<double> xy(3.5, 6.5), th(-kPi, kPi), range(0.5, 4.0);
   const std::vector<Pose2> ring = ring_b21();
   std::uniform_int_distribution<int> sensor(0, static_cast<int>(ring.size()) - 1);
-  const double beta = 50 * kDeg, sigma = 1 * kDeg, bearing_sigma = beta / std::sqrt(12.0);
+  const double beta = 50 * kDeg, sigma = 1 * kDeg, bearing_sigma = 3 * kDeg;
   for (const auto& [what, t] : residual_targets()) {
     int tested = 0, outside = 0;
     while (tested < 50) {
@@ -130,13 +130,13 @@ TEST(BearingCost, AutoDiffJacobianMatchesCentralDifferencesAwayFromTheKink) {
       const double x[3] = {xy(rng), xy(rng), th(rng)};
       // Stay away from |e| = beta/2 (the cone term's kink) and e = +-pi (the wrap).
       double r[2];
-      BearingCost(e, t, beta, sigma)(x, r);
+      BearingCost(e, t, beta, bearing_sigma, sigma)(x, r);
       const double off = r[0] * bearing_sigma;
       if (std::abs(std::abs(off) - 0.5 * beta) < 0.02 || std::abs(off) > kPi - 0.02) continue;
       ++tested;
       outside += std::abs(off) > 0.5 * beta;
-      std::unique_ptr<ceres::CostFunction> autodiff(BearingCost::Create(e, t, beta, sigma));
-      ceres::NumericDiffCostFunction<BearingCost, ceres::CENTRAL, 2, 3> numeric(new BearingCost(e, t, beta, sigma));
+      std::unique_ptr<ceres::CostFunction> autodiff(BearingCost::Create(e, t, beta, bearing_sigma, sigma));
+      ceres::NumericDiffCostFunction<BearingCost, ceres::CENTRAL, 2, 3> numeric(new BearingCost(e, t, beta, bearing_sigma, sigma));
       expect_same_jacobian<2>(*autodiff, numeric, x, what);
     }
     EXPECT_GT(outside, 5) << what;  // both branches of the cone term were checked
