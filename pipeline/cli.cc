@@ -1,4 +1,5 @@
 #include "pipeline/cli.h"
+#include "pipeline/command.h"
 
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -7,16 +8,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "geometry/errors.h"
-#include "data/rings.h"
-#include "data/simulator.h"
 #include "maps/derive.h"
 #include "maps/environments.h"
-#include "maps/free_space.h"
 #include "maps/feature_map.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/options.h"
@@ -31,34 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-// A usage error: bad or missing options (exit status 2).
-struct UsageError : Error {
-  using Error::Error;
-};
-
-struct Context {
-  std::ostream& out;
-  std::ostream& err;
-};
-
-// Parses args against `desc`; prints help and returns false for --help.
-bool parse(const std::string& usage, po::options_description& desc, const std::vector<std::string>& args,
-           po::variables_map& vm, Context& ctx) {
-  desc.add_options()("help,h", "show this help");
-  po::store(po::command_line_parser(args).options(desc).positional({}).run(), vm);
-  if (vm.count("help")) {
-    ctx.out << "usage: " << usage << "\n\n" << desc << "\n";
-    return false;
-  }
-  po::notify(vm);
-  return true;
-}
-
-std::string required(const po::variables_map& vm, const char* name) {
-  if (!vm.count(name)) throw UsageError(std::string("missing --") + name);
-  return vm[name].as<std::string>();
-}
 
 int relocate(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
@@ -220,74 +189,6 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
                              summary);
   }
   if (!ctx.out.flush()) throw InputError("-: write failed");
-  return 0;
-}
-
-// Truth poses from a JSON file: [[x, y, theta], ...].
-std::vector<Pose2> read_poses(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not JSON: " + e.what());
-  }
-  if (!j.is_array() || j.empty()) throw InputError(path + ": expected a non-empty array of [x, y, theta]");
-  std::vector<Pose2> poses;
-  for (std::size_t k = 0; k < j.size(); ++k) {
-    const auto& p = j[k];
-    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-      throw InputError(path + ": pose " + std::to_string(k) + ": expected [x, y, theta]");
-    const Pose2 pose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
-    if (!pose.finite()) throw InputError(path + ": pose " + std::to_string(k) + ": not finite");
-    poses.push_back(pose);
-  }
-  return poses;
-}
-
-int simulate(const std::vector<std::string>& args, Context& ctx) {
-  SimulatorConfig sim;
-  double beta_deg = sim.model.beta * 180.0 / std::numbers::pi;
-  std::string ring_name = "b21";
-  std::uint64_t seed = 1;
-  int random = 0;
-  po::options_description desc("echoloc simulate");
-  desc.add_options()("map", po::value<std::string>(), "feature map to simulate in")
-      ("poses", po::value<std::string>(), "truth poses, a JSON array of [x, y, theta]")
-      ("random", po::value(&random), "or: N poses drawn uniformly over the map's free space")
-      ("seed", po::value(&seed)->default_value(seed), "random seed (noise, drop-outs, random poses)")
-      ("ring", po::value(&ring_name)->default_value(ring_name), "sensor ring: b21, pioneer or nomad")
-      ("sigma", po::value(&sim.range_sigma)->default_value(sim.range_sigma), "range noise, metres")
-      ("dropout", po::value(&sim.dropout)->default_value(sim.dropout), "probability an echo is missed")
-      ("beta-deg", po::value(&beta_deg)->default_value(beta_deg), "full visibility angle of the simulated sonar, degrees")
-      ("min-range", po::value(&sim.model.min_range)->default_value(sim.model.min_range), "metres")
-      ("max-range", po::value(&sim.model.max_range)->default_value(sim.model.max_range), "metres")
-      ("out", po::value<std::string>(), "output sonar log (echoloc-log/1)");
-  po::variables_map vm;
-  if (!parse("echoloc simulate --map M (--poses P | --random N) [options] --out LOG", desc, args, vm, ctx)) return 0;
-  if (vm.count("poses") == vm.count("random")) throw UsageError("give exactly one of --poses FILE or --random N");
-  if (vm.count("random") && (random < 1 || random > 1000000)) throw UsageError("--random must be between 1 and 1000000");
-  if (!(sim.range_sigma >= 0.0) || !(sim.dropout >= 0.0 && sim.dropout <= 1.0) || !(beta_deg > 0.0 && beta_deg < 180.0) ||
-      !(sim.model.min_range >= 0.0) || !(sim.model.max_range > sim.model.min_range && sim.model.max_range <= 1000.0))
-    throw ConfigError("--sigma >= 0, 0 <= --dropout <= 1, 0 < --beta-deg < 180 and 0 <= --min-range < --max-range <= 1000 are required");
-  sim.model.beta = beta_deg * std::numbers::pi / 180.0;
-  const std::string out_path = required(vm, "out");
-  const FeatureMap map = read_map(required(vm, "map"));
-  const Scene scene = make_scene(map);
-  SonarLog log;
-  log.sensors = ring_by_name(ring_name);
-  log.min_range = sim.model.min_range;
-  log.max_range = sim.model.max_range;
-  std::mt19937_64 rng(seed);
-  std::vector<Pose2> poses;
-  if (vm.count("poses")) poses = read_poses(vm["poses"].as<std::string>());
-  for (int k = 0; k < random; ++k) poses.push_back(random_free_pose(map, rng));
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    // Independent scans: odometry equals the truth, so segments of frames mean nothing here.
-    log.frames.push_back({static_cast<double>(k), poses[k], simulate_scan(scene, log.sensors, poses[k], sim, rng), poses[k]});
-  }
-  write_log(log, out_path);
   return 0;
 }
 
