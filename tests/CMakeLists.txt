@@ -9,7 +9,8 @@ foreach(folder geometry maps data relocation local_mapping pipeline)
   if(NOT test_sources)
     continue()
   endif()
-  add_executable(${folder}_tests ${test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/scenes.cc)
+  add_executable(${folder}_tests ${test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/scenes.cc
+                 ${CMAKE_CURRENT_SOURCE_DIR}/support/bad_inputs.cc)
   target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${folder}_tests PRIVATE echoloc_pipeline GTest::gtest_main GTest::gmock
                         nlohmann_json::nlohmann_json Ceres::ceres)

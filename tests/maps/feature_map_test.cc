@@ -17,38 +17,18 @@
 #include <vector>
 
 #include "geometry/errors.h"
+#include "support/bad_inputs.h"
 
 namespace echoloc {
 namespace {
 
 const std::string kData = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data";
 
-// The message of the InputError `f` throws ("" and a test failure otherwise).
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected InputError, nothing thrown";
-  return "";
-}
+using testing::input_error;
 
-// One line, "<source>: <where>: <problem...>" (no where: "<source>: <problem...>").
 void expect_message(const std::string& message, const std::string& source, const std::string& where,
                     const std::string& problem) {
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_EQ(message.find('\r'), std::string::npos) << message;
-  const std::string prefix = source + ": " + (where.empty() ? "" : where + ": ");
-  EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected prefix '" << prefix << "' in: " << message;
-  if (where.empty()) {
-    EXPECT_EQ(message.find("feature "), std::string::npos) << message;
-  }
-  EXPECT_NE(message.find(problem), std::string::npos)
-      << "expected '" << problem << "' in: " << message;
+  testing::expect_message(message, source, where, problem, {"feature "});
 }
 
 void expect_parse_error(const std::string& text, const std::string& where, const std::string& problem,
@@ -199,37 +179,14 @@ TEST(FeatureMap, RejectsVeryDeepNestingQuicklyWithoutCrashing) {
 
 // Each malformed file of tests/data/bad/map-*.json against its README row.
 TEST(FeatureMap, RejectsEveryBadFixtureAsDocumented) {
-  const std::string dir = kData + "/bad";
-  std::ifstream readme(dir + "/README.md");
-  ASSERT_TRUE(readme) << "missing " << dir << "/README.md";
-  std::vector<std::string> listed;
-  std::string line;
-  while (std::getline(readme, line)) {
-    if (line.rfind("| `map-", 0) != 0) continue;
-    // | `file` | `where` | `problem` | defect |
-    std::vector<std::string> cells;
-    std::size_t pos = 0;
-    for (int k = 0; k < 3; ++k) {
-      const auto open = line.find('`', pos);
-      const auto close = line.find('`', open + 1);
-      ASSERT_NE(close, std::string::npos) << line;
-      cells.push_back(line.substr(open + 1, close - open - 1));
-      pos = line.find('|', close) + 1;
-    }
-    const std::string path = dir + "/" + cells[0];
-    SCOPED_TRACE(cells[0]);
-    const std::string message = input_error([&] { read_map(path); });
-    expect_message(message, path, cells[1] == "-" ? "" : cells[1], cells[2]);
-    listed.push_back(cells[0]);
+  const std::vector<testing::BadInput> rows = testing::bad_inputs("map-");
+  EXPECT_GE(rows.size(), 12u);
+  for (const testing::BadInput& f : rows) {
+    SCOPED_TRACE(f.file);
+    const std::string path = testing::kBadInputs + "/" + f.file;
+    expect_message(input_error([&] { read_map(path); }), path, f.where, f.problem);
   }
-  EXPECT_GE(listed.size(), 12u);
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("map-", 0) == 0) {
-      EXPECT_NE(std::find(listed.begin(), listed.end(), name), listed.end())
-          << name << " has no row in README.md";
-    }
-  }
+  testing::expect_table_covers_every_file("map-");
 }
 
 TEST(FeatureMap, RejectsMalformedDocuments) {

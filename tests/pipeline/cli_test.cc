@@ -4,6 +4,8 @@
 // subprocess (posix_spawn, no shell) with stdout and stderr captured to files and a timeout.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include "support/bad_inputs.h"
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -199,30 +201,9 @@ void expect_success(const Outcome& r) {
 // ---------------------------------------------------------------------------------------------
 // 1. Every malformed fixture.
 
-struct BadFixture {
-  std::string file, where, problem;
-};
+using BadFixture = echoloc::testing::BadInput;
 
-// The README table: the first three backticked cells of each row (file, where, problem).
-std::vector<BadFixture> bad_fixtures() {
-  std::vector<BadFixture> rows;
-  std::istringstream in(read_file(kBad + "/README.md"));
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("| `", 0) != 0) continue;
-    std::vector<std::string> cells;
-    std::size_t at = 0;
-    while (cells.size() < 3) {
-      const std::size_t open = line.find('`', at);
-      if (open == std::string::npos) break;
-      const std::size_t close = line.find('`', open + 1);
-      if (close == std::string::npos) break;
-      cells.push_back(line.substr(open + 1, close - open - 1));
-      at = close + 1;
-    }
-    if (cells.size() == 3) rows.push_back({cells[0], cells[1], cells[2]});
-  }
-  return rows;
-}
+std::vector<BadFixture> bad_fixtures() { return echoloc::testing::bad_inputs(); }
 
 std::string test_name(const std::string& s) {
   std::string name;
@@ -253,18 +234,8 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, CliBadFixture, ::testing::ValuesIn(bad_fixtur
                          [](const ::testing::TestParamInfo<BadFixture>& info) { return test_name(info.param.file); });
 
 TEST(CliBadFixtures, TableCoversEveryFile) {
-  const std::vector<BadFixture> rows = bad_fixtures();
-  EXPECT_GE(rows.size(), 50u);
-  std::set<std::string> listed;
-  for (const BadFixture& f : rows) {
-    EXPECT_TRUE(listed.insert(f.file).second) << "listed twice: " << f.file;
-    EXPECT_TRUE(fs::exists(kBad + "/" + f.file)) << "listed but missing: " << f.file;
-  }
-  for (const auto& entry : fs::directory_iterator(kBad)) {
-    const std::string name = entry.path().filename().string();
-    if (name == "README.md") continue;
-    EXPECT_TRUE(listed.count(name)) << "not in the README table, so not covered: " << name;
-  }
+  EXPECT_GE(bad_fixtures().size(), 50u);
+  echoloc::testing::expect_table_covers_every_file();
 }
 
 TEST(CliBadFixtures, PathWithSpacesIsReportedWhole) {
