@@ -25,16 +25,6 @@ constexpr const char* kFormat = "echoloc-map/1";
 constexpr double kMinPlaneLength = 1e-9;  // metres: a shorter plane has "zero length"
 constexpr double kSameEndpoint = 1e-9;    // metres, per coordinate: duplicate-plane tolerance
 
-const char* type_name(TargetType t) {
-  switch (t) {
-    case TargetType::Plane: return "plane";
-    case TargetType::Corner: return "corner";
-    case TargetType::Edge: return "edge";
-    case TargetType::Cylinder: return "cylinder";
-  }
-  return "?";
-}
-
 Eigen::Vector2d point(const Fields& f, const char* key, const MapLimits& limits) {
   const std::vector<double> v = f.numbers(key, 2);
   for (int i = 0; i < 2; ++i) {
@@ -215,7 +205,7 @@ std::string to_json(const FeatureMap& map) {
     const Feature& f = map.features[i];
     const Target& t = f.target;
     OrderedJson j;
-    j["type"] = type_name(t.type);
+    j["type"] = to_string(t.type);
     switch (t.type) {
       case TargetType::Plane:
         j["a"] = xy(t.a);
