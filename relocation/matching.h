@@ -21,7 +21,6 @@ struct HeadingInterval {
   double lo = -1e9, hi = 1e9;
   bool empty() const { return lo > hi; }
   bool bounded() const { return lo > -1e8 && hi < 1e8; }
-  double mid() const { return bounded() ? 0.5 * (lo + hi) : 0.0; }
 };
 
 class Matcher {
