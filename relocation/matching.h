@@ -4,8 +4,8 @@
 //
 // The heading is carried as an interval, not a point: sensor k matched to a target at bearing
 // theta_t constrains the robot heading to theta_t - theta_s,k +- beta/2 (Eq. 3.2). Every match
-// narrows the interval; a candidate whose cone misses it is rejected. The midpoint of the final
-// interval is the trial heading handed to refinement.
+// narrows the interval; a candidate whose cone misses it is rejected. The trial heading handed
+// to refinement is the mean bearing offset of the matches (the thesis's rule), kept inside it.
 #include <span>
 #include <vector>
 
