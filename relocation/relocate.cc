@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <map>
 #include <cmath>
 #include <unordered_set>
 
@@ -12,8 +14,8 @@
 namespace echoloc {
 namespace {
 
-// Generating pairs use sensors at most this far apart (a ring of radius 0.5 m; in a segment,
-// frames less than about half a metre apart). The per-map neighbour lists rely on it.
+// Generating pairs come from one frame, whose sensors are at most this far apart (a ring of
+// radius 0.5 m). The per-map neighbour lists rely on it.
 constexpr double kMaxSensorSpacing = 1.0;
 
 // Returns beyond the pigeonhole bound still used to generate poses (see relocate()).
@@ -34,6 +36,15 @@ std::vector<Echo> spread(std::vector<Echo> echoes) {
   std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (std::size_t k = 0; k < echoes.size(); ++k) echoes[k] = keyed[k].second;
   return echoes;
+}
+
+// The echoes of each frame, the last frame first, each spread round the ring.
+std::vector<std::vector<Echo>> by_frame(const std::vector<Echo>& echoes, std::span<const Observation> obs) {
+  std::map<int, std::vector<Echo>, std::greater<>> groups;
+  for (const Echo& e : echoes) groups[obs[e.observation].frame].push_back(e);
+  std::vector<std::vector<Echo>> out;
+  for (auto& [frame, group] : groups) out.push_back(spread(std::move(group)));
+  return out;
 }
 
 std::uint64_t assignment_key(std::vector<Match> matches) {
@@ -104,7 +115,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   RelocationResult result;
-  const std::vector<Echo> echoes = spread(make_echoes(observations, config_.min_range, config_.max_range));
+  const std::vector<std::vector<Echo>> frames = by_frame(make_echoes(observations, config_.min_range, config_.max_range), observations);
+  std::vector<Echo> echoes;  // all of them, matched in step 3 in the same order
+  for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   const Matcher matcher(scene_, config_);
   SolutionSet solutions(config_);
   std::unordered_set<std::uint64_t> refined_assignments;
@@ -145,35 +158,43 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
   };
 
   // Step 1: every pair of returns with every pair of targets, pruned by binary constraints.
-  // Pigeonhole: a solution explains at least N of the m returns, so it misses at most m - N,
-  // and any m - N + 2 returns hold two of its own, which generate it. Once N has risen, pairs
-  // among the first m - N + 2 returns (plus spares, against ill-conditioned pairs) suffice.
-  const auto generators = [&] {
-    return std::min(echoes.size(), echoes.size() - std::min<std::size_t>(echoes.size(), solutions.needed()) + 2 + kSpareGenerators);
-  };
+  // The two returns of a pairing come from one frame (one scan: any two), the last frame first.
+  // Two pigeonhole bounds keep this exhaustive while N rises (Algorithm 1, lines 45-48):
+  //  - a solution explains at least N of the m returns, so it misses at most m - N, and any
+  //    m - N + 2 returns of a frame that hold two of its own generate it: pairs among the first
+  //    m - N + 2 returns of each frame (plus spares, against ill-conditioned pairs) suffice;
+  //  - a solution not found in the k frames searched has at most one match in each, so at most
+  //    k + (returns in the frames left) matches: once that is below N, the search is over.
+  std::size_t unsearched = echoes.size();
   long long since_clock = 0;
-  for (std::size_t i = 0; i + 1 < generators() && result.complete; ++i) {
-    for (std::size_t j = i + 1; j < generators() && result.complete; ++j) {
-      const Echo& e1 = echoes[i];
-      const Echo& e2 = echoes[j];
-      // Generating pairs come from sensors close together (one scan, or nearby frames of a
-      // segment); every observation is still matched in step 3.
-      if ((e1.s - e2.s).norm() > kMaxSensorSpacing) continue;
-      const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
-      for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
-        for (const auto& [distance, q] : neighbours_[p]) {
-          if (distance > reach) break;
-          ++result.stats.pairings;
-          if (!binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
-          ++result.stats.constraint_passed;
-          TrialPose trials[2];
-          const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
-          for (int k = 0; k < n; ++k) test_pose(trials[k], e1, faces_[p], e2, faces_[q]);
-        }
-        if (config_.deadline_ms > 0.0 && (since_clock += neighbours_[p].size()) > 4096) {
-          since_clock = 0;
-          const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
-          if (ms > config_.deadline_ms) result.complete = false;
+  for (std::size_t k = 0; k < frames.size() && result.complete; ++k) {
+    if (k + unsearched < static_cast<std::size_t>(solutions.needed())) break;
+    const std::vector<Echo>& frame = frames[k];
+    unsearched -= frame.size();
+    const auto generators = [&] {
+      const std::size_t missed = echoes.size() - std::min<std::size_t>(echoes.size(), solutions.needed());
+      return std::min(frame.size(), missed + 2 + kSpareGenerators);
+    };
+    for (std::size_t i = 0; i + 1 < generators() && result.complete; ++i) {
+      for (std::size_t j = i + 1; j < generators() && result.complete; ++j) {
+        const Echo& e1 = frame[i];
+        const Echo& e2 = frame[j];
+        const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
+        for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
+          for (const auto& [distance, q] : neighbours_[p]) {
+            if (distance > reach) break;
+            ++result.stats.pairings;
+            if (!binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
+            ++result.stats.constraint_passed;
+            TrialPose trials[2];
+            const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
+            for (int t = 0; t < n; ++t) test_pose(trials[t], e1, faces_[p], e2, faces_[q]);
+          }
+          if (config_.deadline_ms > 0.0 && (since_clock += neighbours_[p].size()) > 4096) {
+            since_clock = 0;
+            const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+            if (ms > config_.deadline_ms) result.complete = false;
+          }
         }
       }
     }

@@ -12,8 +12,8 @@
 //
 // Returns are observations (data/observations.h): a range and the pose of its sensor in the
 // robot frame at the time of the last frame. A single scan and a segment of frames carried
-// together by odometry are searched by the same code; in a segment, the generating pairs of
-// step 1 are drawn from sensors within 1 m of each other and all observations are matched.
+// together by odometry are searched by the same code; in a segment, the two returns of a
+// generating pairing come from one frame and all observations are matched.
 #include <span>
 #include <utility>
 #include <vector>
