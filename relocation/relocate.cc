@@ -105,7 +105,7 @@ Relocator::Relocator(Scene scene, const RelocationConfig& config)
       for (int g : faces_of[target]) {
         if (g == f && faces_[f].is_plane()) continue;  // one face twice: parallel lines, no pose
         const double d = face_distance(faces_[f], faces_[g]);
-        if (d <= reach) neighbours_[f].emplace_back(d, g);
+        if (d <= reach) neighbours_[f].emplace_back(static_cast<float>(d), g);
       }
     std::sort(neighbours_[f].begin(), neighbours_[f].end());
   }

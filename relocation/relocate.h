@@ -43,7 +43,7 @@ class Relocator {
   RelocationConfig config_;
   std::vector<Face> faces_;
   // neighbours_[f]: (distance between shapes, face) for faces within reach, nearest first.
-  std::vector<std::vector<std::pair<double, int>>> neighbours_;
+  std::vector<std::vector<std::pair<float, int>>> neighbours_;  // float: half the memory
 };
 
 }  // namespace echoloc
