@@ -6,7 +6,6 @@
 namespace echoloc {
 namespace {
 
-
 double point_segment_distance(const Eigen::Vector2d& x, const Eigen::Vector2d& a,
                               const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
