@@ -18,6 +18,7 @@ find_package(CGAL REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Warnings on our own targets only (never on the imported ones).
 function(echoloc_warnings target)
