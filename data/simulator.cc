@@ -1,9 +1,11 @@
 #include "data/simulator.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "geometry/distances.h"
 #include "geometry/errors.h"
 
 namespace echoloc {
@@ -116,13 +118,6 @@ std::optional<RayHit> cast_ray(const Scene& world, const Eigen::Vector2d& s, con
     if (hit > 0.0 && hit <= r && (!best || hit < best->t)) best = RayHit{k, hit};
   }
   return best;
-}
-
-double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - p).norm();
 }
 
 struct Candidate {

@@ -1,8 +1,11 @@
 #include "geometry/junction.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "geometry/distances.h"
 
 namespace echoloc {
 namespace {
@@ -13,16 +16,10 @@ struct Leaving {
   bool free_cw;   // ... and into the one clockwise from it
 };
 
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + u * ab - p).norm();
-}
-
 std::vector<Leaving> leaving(const Eigen::Vector2d& p, std::span<const Target> planes) {
   std::vector<Leaving> out;
   for (const Target& w : planes) {
-    if (w.type != TargetType::Plane || distance_to_segment(p, w.a, w.b) > kJunctionTolerance) continue;
+    if (w.type != TargetType::Plane || point_segment_distance(p, w.a, w.b) > kJunctionTolerance) continue;
     const bool left = w.free_side != FreeSide::Right, right = w.free_side != FreeSide::Left;
     // Leaving towards b the wall runs along a->b: its left is counter-clockwise from it.
     // Leaving towards a it runs against a->b: its left (of a->b) is clockwise from it.

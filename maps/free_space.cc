@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "geometry/distances.h"
 #include "geometry/errors.h"
 
 namespace echoloc {
@@ -12,9 +13,7 @@ namespace {
 double distance_to(const Target& t, const Eigen::Vector2d& p) {
   if (t.type == TargetType::Cylinder) return (p - t.a).norm() - t.radius;
   if (t.type != TargetType::Plane) return std::numeric_limits<double>::infinity();
-  const Eigen::Vector2d ab = t.b - t.a;
-  const double u = std::clamp((p - t.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (t.a + u * ab - p).norm();
+  return point_segment_distance(p, t.a, t.b);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "data/rings.h"
 #include "data/simulator.h"
 #include "data/trajectory.h"
+#include "geometry/distances.h"
 #include "maps/feature_map.h"
 #include "maps/free_space.h"
 #include "pipeline/command.h"
@@ -94,11 +95,8 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   for (int k = 0; k < people; ++k) {  // people stand in free space, clear of the driven path
     Pose2 p = random_free_pose(map, rng, 0.5);
     auto near_path = [&](const Eigen::Vector2d& c) {
-      for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
-        const Eigen::Vector2d a = waypoints[i], ab = waypoints[i + 1] - a;
-        const double u = std::clamp((c - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-        if ((a + u * ab - c).norm() < 0.7) return true;
-      }
+      for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
+        if (point_segment_distance(c, waypoints[i], waypoints[i + 1]) < 0.7) return true;
       return false;
     };
     for (int tries = 0; tries < 100 && near_path(p.translation()); ++tries) p = random_free_pose(map, rng, 0.5);
