@@ -13,6 +13,7 @@
 #include "geometry/errors.h"
 #include "relocation/align_features.h"
 #include "relocation/align_refine.h"
+#include "relocation/cluster.h"
 
 namespace echoloc {
 
@@ -246,7 +247,7 @@ class Search {
 
   // Step 5.
   RelocationResult finish() {
-    result_.solutions = cluster_and_rank(std::move(solutions_));
+    result_.solutions = cluster_and_evaluate(std::move(solutions_));
     return std::move(result_);
   }
 
@@ -404,43 +405,12 @@ class Search {
     s.rms = s.assignment.empty() ? 0.0 : std::sqrt(sum / double(s.assignment.size()));
   }
 
-  // Step 5: solutions within (x_e, y_e, theta_e) of a cluster's best member join it; a cluster
-  // is the average pose of its members with the best member's assignment (its residuals
-  // re-evaluated there). Ranked by matches, then rms.
-  std::vector<Solution> cluster_and_rank(std::vector<Solution> all) const {
-    const auto better = [](const Solution& u, const Solution& v) {
-      return u.matches > v.matches || (u.matches == v.matches && u.rms < v.rms);
-    };
-    std::stable_sort(all.begin(), all.end(), better);
-    struct Cluster {
-      Solution best;
-      double sx = 0.0, sy = 0.0;
-      std::vector<double> thetas;
-    };
-    std::vector<Cluster> clusters;
-    for (Solution& s : all) {
-      auto near = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& c) {
-        return std::abs(s.pose.x - c.best.pose.x) <= config_.cluster_x &&
-               std::abs(s.pose.y - c.best.pose.y) <= config_.cluster_y &&
-               std::abs(wrap_angle(s.pose.theta - c.best.pose.theta)) <= config_.cluster_theta;
-      });
-      if (near == clusters.end()) {
-        clusters.push_back({s, 0.0, 0.0, {}});
-        near = clusters.end() - 1;
-      }
-      near->sx += s.pose.x;
-      near->sy += s.pose.y;
-      near->thetas.push_back(s.pose.theta);
-    }
-    std::vector<Solution> ranked;
-    for (Cluster& c : clusters) {
-      Solution s = std::move(c.best);
-      const double n = double(c.thetas.size());
-      s.pose = {c.sx / n, c.sy / n, circular_mean(c.thetas)};
-      s.cluster_size = int(c.thetas.size());
-      evaluate(s);
-      ranked.push_back(std::move(s));
-    }
+  // Step 5: relocation's clustering (relocation/cluster.h), then each cluster's residuals
+  // re-evaluated at its mean pose and the clusters ranked again by matches, then rms.
+  std::vector<Solution> cluster_and_evaluate(std::vector<Solution> all) const {
+    std::vector<Solution> ranked =
+        cluster_and_rank(std::move(all), ClusterTolerances{config_.cluster_x, config_.cluster_y, config_.cluster_theta, 0});
+    for (Solution& s : ranked) evaluate(s);
     std::stable_sort(ranked.begin(), ranked.end(), better);
     if (int(ranked.size()) > config_.max_solutions) ranked.resize(config_.max_solutions);
     return ranked;

@@ -14,6 +14,11 @@ bool better(const Solution& a, const Solution& b) {
 }
 
 std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const RelocationConfig& config) {
+  return cluster_and_rank(std::move(solutions),
+                          ClusterTolerances{config.cluster_xy, config.cluster_xy, config.cluster_theta, config.max_solutions});
+}
+
+std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const ClusterTolerances& config) {
   std::sort(solutions.begin(), solutions.end(), better);
   struct Cluster {
     Solution best;
@@ -23,9 +28,8 @@ std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const Re
   std::vector<Cluster> clusters;
   for (const Solution& s : solutions) {
     auto near = [&](const Cluster& c) {
-      return std::abs(s.pose.x - c.best.pose.x) <= config.cluster_xy &&
-             std::abs(s.pose.y - c.best.pose.y) <= config.cluster_xy &&
-             std::abs(wrap_angle(s.pose.theta - c.best.pose.theta)) <= config.cluster_theta;
+      return std::abs(s.pose.x - c.best.pose.x) <= config.x && std::abs(s.pose.y - c.best.pose.y) <= config.y &&
+             std::abs(wrap_angle(s.pose.theta - c.best.pose.theta)) <= config.theta;
     };
     auto it = std::find_if(clusters.begin(), clusters.end(), near);
     if (it == clusters.end()) it = clusters.insert(clusters.end(), Cluster{s});
