@@ -208,7 +208,7 @@ class Search {
         tolerances_(config),
         limits_(config),
         matcher_(global, local, tolerances_),
-        n_(config.min_matches) {
+        solutions_(config.min_matches, config.delta) {
     Eigen::AlignedBox2d box;
     for (const Item& it : local) {
       box.extend(it.a);
@@ -247,7 +247,7 @@ class Search {
 
   // Step 5.
   RelocationResult finish() {
-    result_.solutions = cluster_and_evaluate(std::move(solutions_));
+    result_.solutions = cluster_and_evaluate(solutions_.take());
     return std::move(result_);
   }
 
@@ -321,13 +321,13 @@ class Search {
         continue;
       }
       if (displacement(pose, refined_pose) <= half_tol) {
-        keep(*refined);
+        solutions_.add(*refined);
         return;
       }
     }
-    const std::vector<Match> matched = matcher_.match(pose, n_);
-    if (int(matched.size()) < n_) return;
-    keep(refine_least_squares(pose.pose(), matched));
+    const std::vector<Match> matched = matcher_.match(pose, solutions_.needed());
+    if (int(matched.size()) < solutions_.needed()) return;
+    solutions_.add(refine_least_squares(pose.pose(), matched));
   }
 
   // The largest distance a local feature moves between the two transforms (attained at a
@@ -338,16 +338,6 @@ class Search {
       worst = std::max(worst, (u.apply(corner) - v.apply(corner)).squaredNorm());
     }
     return std::sqrt(worst);
-  }
-
-  // Step 4's bookkeeping: keep a refined solution with K >= N; raise N to K - Delta and prune.
-  void keep(const Solution& refined) {
-    if (refined.matches < n_) return;
-    solutions_.push_back(refined);
-    if (refined.matches - config_.delta > n_) {
-      n_ = refined.matches - config_.delta;
-      std::erase_if(solutions_, [&](const Solution& s) { return s.matches < n_; });
-    }
   }
 
   // Step 4: least squares from the matched features, re-matched at the refined pose (up to
@@ -422,8 +412,7 @@ class Search {
   const Tolerances tolerances_;
   const PairLimits limits_;
   Matcher matcher_;
-  int n_;  // N, raised as better solutions appear
-  std::vector<Solution> solutions_;
+  SolutionSet solutions_;  // N, raised as better solutions appear, and the solutions kept
   // Every refinement, by its step-3 assignment and by its refined pose.
   std::map<std::vector<std::pair<int, int>>, Solution> refined_;
   std::vector<std::pair<Rigid, const Solution*>> refined_list_;

@@ -5,6 +5,16 @@
 
 namespace echoloc {
 
+void SolutionSet::add(Solution s) {
+  const int k = s.matches;
+  if (k < n_) return;
+  solutions_.push_back(std::move(s));
+  if (k - delta_ > n_) {  // prune(x, K - Delta); N <- K - Delta
+    n_ = k - delta_;
+    std::erase_if(solutions_, [&](const Solution& x) { return x.matches < n_; });
+  }
+}
+
 bool better(const Solution& a, const Solution& b) {
   if (a.matches != b.matches) return a.matches > b.matches;
   if (a.rms != b.rms) return a.rms < b.rms;

@@ -8,6 +8,21 @@
 
 namespace echoloc {
 
+// The running solution set of Algorithm 1 with its pruning by N and Delta (lines 38-48):
+// a solution with K >= N is kept; when K - Delta > N, N rises to K - Delta and solutions with
+// fewer matches are dropped. Shared by relocation and map-vs-map alignment.
+class SolutionSet {
+ public:
+  SolutionSet(int min_matches, int delta) : n_(min_matches), delta_(delta) {}
+  int needed() const { return n_; }  // the current N
+  void add(Solution s);
+  std::vector<Solution> take() { return std::move(solutions_); }
+
+ private:
+  int n_, delta_;
+  std::vector<Solution> solutions_;
+};
+
 // Best first: more matches, then smaller rms (then position, for a deterministic order).
 bool better(const Solution& a, const Solution& b);
 

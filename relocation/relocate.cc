@@ -60,27 +60,6 @@ std::uint64_t assignment_key(std::vector<Match> matches) {
   return h;
 }
 
-// The running solution set of Algorithm 1 with its pruning by N and Delta (lines 38-48).
-class SolutionSet {
- public:
-  explicit SolutionSet(const RelocationConfig& c) : n_(c.min_matches), delta_(c.delta) {}
-  int needed() const { return n_; }
-  void add(Solution s) {
-    const int k = s.matches;
-    if (k < n_) return;
-    solutions_.push_back(std::move(s));
-    if (k - delta_ > n_) {  // prune(x, K - Delta); N <- K - Delta
-      n_ = k - delta_;
-      std::erase_if(solutions_, [&](const Solution& x) { return x.matches < n_; });
-    }
-  }
-  std::vector<Solution> take() { return std::move(solutions_); }
-
- private:
-  int n_, delta_;
-  std::vector<Solution> solutions_;
-};
-
 }  // namespace
 
 Relocator::Relocator(Scene scene, const RelocationConfig& config)
@@ -119,7 +98,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
   std::vector<Echo> echoes;  // all of them, matched in step 3 in the same order
   for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   const Matcher matcher(scene_, config_);
-  SolutionSet solutions(config_);
+  SolutionSet solutions(config_.min_matches, config_.delta);
   std::unordered_set<std::uint64_t> refined_assignments;
   std::vector<Match> matches;
 
