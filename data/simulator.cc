@@ -29,19 +29,7 @@ Eigen::Vector2d dir(double a) { return {std::cos(a), std::sin(a)}; }
 
 // Bounding box of the sector of radius r and half-angle `half` around heading theta at s.
 Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& s, double theta, double half, double r) {
-  Eigen::AlignedBox2d box(s);
-  if (half >= kPi) {
-    box.extend(s + Eigen::Vector2d::Constant(r));
-    box.extend(s - Eigen::Vector2d::Constant(r));
-    return box;
-  }
-  box.extend(s + r * dir(theta - half));
-  box.extend(s + r * dir(theta + half));
-  for (int k = 0; k < 4; ++k) {  // the sector's arc reaches its extreme where it crosses an axis
-    const double a = k * 0.5 * kPi;
-    if (std::abs(wrap_angle(a - theta)) <= half) box.extend(s + r * dir(a));
-  }
-  return box;
+  return echoloc::sector_box(s, 0.0, r, theta - half, theta + half);
 }
 
 void check_probability(double p, const std::string& name) {

@@ -1,6 +1,8 @@
 #include "geometry/distances.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 namespace echoloc {
 
@@ -19,6 +21,25 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
   if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;  // proper crossing
   return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
                    point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+}
+
+// Bounding box of the annular sector {r in [r0, r1], bearing in [a0, a1]} around c.
+Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, double a0, double a1) {
+  Eigen::AlignedBox2d box;
+  if (a1 - a0 >= 2.0 * std::numbers::pi) {
+    box.extend(c - Eigen::Vector2d::Constant(r1));
+    box.extend(c + Eigen::Vector2d::Constant(r1));
+    return box;
+  }
+  auto at = [&](double r, double a) { return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(a), std::sin(a))); };
+  for (double r : {r0, r1}) {
+    box.extend(at(r, a0));
+    box.extend(at(r, a1));
+  }
+  // The outer arc's extreme points: bearings that are multiples of 90 degrees inside [a0, a1].
+  const double quarter = 0.5 * std::numbers::pi;
+  for (double a = std::ceil(a0 / quarter) * quarter; a <= a1; a += quarter) box.extend(at(r1, a));
+  return box;
 }
 
 }  // namespace echoloc

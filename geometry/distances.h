@@ -1,7 +1,7 @@
 #pragma once
-// Euclidean distances between points and segments, shared by constraints, junctions, free
-// space and the simulator.
-#include <Eigen/Core>
+// Euclidean distances between points and segments, and the bounding box of a sonar's annular
+// sector, shared by constraints, matching, junctions, free space and the simulator.
+#include <Eigen/Geometry>
 
 namespace echoloc {
 
@@ -11,5 +11,9 @@ double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a
 // Smallest distance between the closed segments ab and cd (0 if they cross).
 double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                         const Eigen::Vector2d& d);
+
+// Bounding box of the annular sector {r in [r0, r1], bearing in [a0, a1]} around c (radians,
+// a0 <= a1; a span of 2 pi or more is the whole disc).
+Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, double a0, double a1);
 
 }  // namespace echoloc

@@ -4,29 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/distances.h"
+
 namespace echoloc {
-namespace {
-
-// Bounding box of the annular sector {r in [r0, r1], bearing in [a0, a1]} around c.
-Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, double a0, double a1) {
-  Eigen::AlignedBox2d box;
-  if (a1 - a0 >= 2.0 * std::numbers::pi) {
-    box.extend(c - Eigen::Vector2d::Constant(r1));
-    box.extend(c + Eigen::Vector2d::Constant(r1));
-    return box;
-  }
-  auto at = [&](double r, double a) { return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(a), std::sin(a))); };
-  for (double r : {r0, r1}) {
-    box.extend(at(r, a0));
-    box.extend(at(r, a1));
-  }
-  // The outer arc's extreme points: bearings that are multiples of 90 degrees inside [a0, a1].
-  const double quarter = 0.5 * std::numbers::pi;
-  for (double a = std::ceil(a0 / quarter) * quarter; a <= a1; a += quarter) box.extend(at(r1, a));
-  return box;
-}
-
-}  // namespace
 
 double Matcher::offset_of(const PlacedPose& robot, std::span<const Echo> echoes, const Match& m) const {
   const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
