@@ -171,7 +171,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   const Relocator relocator(make_scene(map), ro.config(vm, log));
   std::vector<SegmentOutcome> outcomes;
   try {
-    outcomes = evaluate(relocator, log, ec);
+    outcomes = evaluate(search_method(relocator, log), log, ec);
   } catch (const InputError& e) {
     throw InputError(log_path + ": " + e.what());
   }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 
 #include "data/observations.h"
@@ -20,7 +21,11 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
-std::vector<SegmentOutcome> evaluate(const Relocator& relocator, const SonarLog& log, const EvaluationConfig& config) {
+SegmentMethod search_method(const Relocator& relocator, const SonarLog& log) {
+  return [&relocator, &log](int first, int last) { return relocator.relocate(observations(log, first, last)); };
+}
+
+std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config) {
   if (config.window < 1 || config.stride < 1) throw ConfigError("window and stride must be at least 1");
   const int frames = static_cast<int>(log.frames.size());
   if (config.window > frames) throw ConfigError("window " + std::to_string(config.window) + " exceeds the log's " + std::to_string(frames) + " frames");
@@ -31,9 +36,11 @@ std::vector<SegmentOutcome> evaluate(const Relocator& relocator, const SonarLog&
     SegmentOutcome o;
     o.first = last - config.window + 1;
     o.last = last;
-    const std::vector<Observation> obs = observations(log, o.first, last);
     const auto t0 = std::chrono::steady_clock::now();
-    const RelocationResult r = relocator.relocate(obs);
+    const std::clock_t c0 = std::clock();
+    o.result = method(o.first, last);
+    const RelocationResult& r = o.result;
+    o.cpu_ms = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
     o.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     o.complete = r.complete;
     o.solutions = static_cast<int>(r.solutions.size());
@@ -54,7 +61,7 @@ std::vector<SegmentOutcome> evaluate(const Relocator& relocator, const SonarLog&
 
 EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes) {
   EvaluationSummary s;
-  std::vector<double> pos, head, sols, ms;
+  std::vector<double> pos, head, sols, ms, cpu;
   for (const SegmentOutcome& o : outcomes) {
     ++s.segments;
     s.top1 += o.correct_rank == 1;
@@ -67,6 +74,8 @@ EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes) {
     }
     sols.push_back(o.solutions);
     ms.push_back(o.elapsed_ms);
+    cpu.push_back(o.cpu_ms);
+    s.total_cpu_ms += o.cpu_ms;
     s.mean_solutions += o.solutions;
   }
   if (s.segments > 0) s.mean_solutions /= s.segments;
@@ -75,6 +84,7 @@ EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes) {
   s.median_solutions = quantile(sols, 0.5);
   s.median_ms = quantile(ms, 0.5);
   s.p95_ms = quantile(ms, 0.95);
+  s.median_cpu_ms = quantile(cpu, 0.5);
   return s;
 }
 
@@ -90,10 +100,11 @@ std::string summary_table(const std::string& title, const EvaluationSummary& s) 
                 "  median position error    %.3f m   (top-1)\n"
                 "  median heading error     %.2f deg (top-1)\n"
                 "  solutions per relocation median %.0f, mean %.2f\n"
-                "  time per relocation      median %.1f ms, p95 %.1f ms\n",
+                "  time per relocation      median %.1f ms, p95 %.1f ms\n"
+                "  CPU time                 median %.1f ms, total %.1f s\n",
                 title.c_str(), s.segments, s.top1, pct(s.top1), s.top3, pct(s.top3), s.no_solution,
                 s.median_position_error, s.median_heading_error * 180.0 / std::numbers::pi, s.median_solutions,
-                s.mean_solutions, s.median_ms, s.p95_ms);
+                s.mean_solutions, s.median_ms, s.p95_ms, s.median_cpu_ms, s.total_cpu_ms / 1000.0);
   std::string out = buf;
   if (s.incomplete) out += "  incomplete (deadline)    " + std::to_string(s.incomplete) + "\n";
   return out;
@@ -105,13 +116,14 @@ nlohmann::json summary_json(const EvaluationSummary& s, const std::vector<Segmen
   for (const SegmentOutcome& o : outcomes)
     segs.push_back({{"first", o.first}, {"last", o.last}, {"solutions", o.solutions}, {"correct_rank", o.correct_rank},
                     {"position_error", num(o.position_error)}, {"heading_error", num(o.heading_error)},
-                    {"elapsed_ms", o.elapsed_ms}, {"complete", o.complete}});
+                    {"elapsed_ms", o.elapsed_ms}, {"cpu_ms", o.cpu_ms}, {"complete", o.complete}});
   return {{"segments", s.segments}, {"top1", s.top1}, {"top3", s.top3},
           {"top1_rate", s.segments ? double(s.top1) / s.segments : 0.0}, {"top3_rate", s.segments ? double(s.top3) / s.segments : 0.0},
           {"no_solution", s.no_solution}, {"incomplete", s.incomplete},
           {"median_position_error", num(s.median_position_error)}, {"median_heading_error", num(s.median_heading_error)},
           {"median_solutions", num(s.median_solutions)}, {"mean_solutions", s.mean_solutions},
-          {"median_ms", num(s.median_ms)}, {"p95_ms", num(s.p95_ms)}, {"per_segment", segs}};
+          {"median_ms", num(s.median_ms)}, {"p95_ms", num(s.p95_ms)},
+          {"median_cpu_ms", num(s.median_cpu_ms)}, {"total_cpu_ms", s.total_cpu_ms}, {"per_segment", segs}};
 }
 
 }  // namespace echoloc

@@ -1,6 +1,9 @@
 #pragma once
 // Evaluation of relocation against the truth a log carries: every segment of W frames (stride
-// S) is relocated and its solutions compared with the truth at the segment's last frame.
+// S) is relocated and its solutions compared with the truth at the segment's last frame. The
+// method is any callable giving a RelocationResult for frames first..last (the search of
+// relocation/relocate.h, or a baseline), so methods are scored by one yardstick.
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,8 +25,10 @@ struct SegmentOutcome {
   int solutions = 0;
   int correct_rank = 0;  // 1-based rank of the first correct solution, 0 if none
   double position_error = 0, heading_error = 0;  // of the top solution (NaN if none)
-  double elapsed_ms = 0;
+  double elapsed_ms = 0;  // wall-clock time of the method's call
+  double cpu_ms = 0;      // CPU time of the process during the call (all threads)
   bool complete = true;
+  RelocationResult result;  // what the method returned (for reports)
 };
 
 struct EvaluationSummary {
@@ -31,10 +36,17 @@ struct EvaluationSummary {
   double median_position_error = 0, median_heading_error = 0;  // top-1, over segments with one
   double median_solutions = 0, mean_solutions = 0;
   double median_ms = 0, p95_ms = 0;
+  double median_cpu_ms = 0, total_cpu_ms = 0;
 };
 
+// A method under evaluation: the result for the segment of frames first..last of the log.
+using SegmentMethod = std::function<RelocationResult(int first, int last)>;
+
+// The search of relocation/relocate.h over the observations of each segment.
+SegmentMethod search_method(const Relocator& relocator, const SonarLog& log);
+
 // Throws InputError if a frame used lacks truth, ConfigError for a bad window or stride.
-std::vector<SegmentOutcome> evaluate(const Relocator& relocator, const SonarLog& log, const EvaluationConfig& config);
+std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config);
 EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes);
 
 // A readable table, and the same figures as JSON (with the per-segment list).

@@ -26,7 +26,7 @@ TEST_P(SingleScanRegression, TopOneSuccessStaysAboveItsFloor) {
   config.min_range = log.min_range;
   config.max_range = log.max_range;
   const Relocator relocator(make_scene(map), config);
-  const EvaluationSummary s = summarize(evaluate(relocator, log, EvaluationConfig{}));
+  const EvaluationSummary s = summarize(evaluate(search_method(relocator, log), log, EvaluationConfig{}));
   ASSERT_EQ(s.segments, 60);
   EXPECT_GE(double(s.top1) / s.segments, f.top1) << f.env << ": top-1 " << s.top1 << "/" << s.segments;
   EXPECT_GE(double(s.top3) / s.segments, f.top3) << f.env << ": top-3 " << s.top3 << "/" << s.segments;
