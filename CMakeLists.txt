@@ -12,6 +12,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(ECHOLOC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ECHOLOC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+# libFuzzer targets in tests/fuzz (scripts/fuzz.sh). Needs clang; instruments every library
+# with coverage, AddressSanitizer and UndefinedBehaviorSanitizer.
+option(ECHOLOC_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -19,11 +22,21 @@ find_package(Ceres REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(pugixml REQUIRED)  # SVG and HTML as a DOM (pipeline/render, pipeline/report)
 
 # Warnings on our own targets only (never on the imported ones).
 function(echoloc_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
 endfunction()
+
+if(ECHOLOC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ECHOLOC_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # One static library per folder; dependencies point down only:
 # pipeline -> relocation, local_mapping -> data -> maps -> geometry
@@ -37,4 +50,7 @@ add_subdirectory(pipeline)
 if(ECHOLOC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ECHOLOC_BUILD_TESTS OR ECHOLOC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)  # libFuzzer targets, or replays of their corpus as tests
 endif()

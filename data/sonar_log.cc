@@ -17,9 +17,18 @@ using json_support::number_text;
 
 constexpr const char* kFormat = "echoloc-log/1";
 
-Pose2 pose(const Fields& f, const char* key) {
+// Rejects an absurd coordinate (1e300 would overflow to infinity in pose arithmetic).
+double coordinate(const Fields& f, double v, const std::string& name, const LogLimits& limits) {
+  if (std::abs(v) > limits.max_coordinate) {
+    f.fail(name + " = " + number_text(v) + " exceeds the coordinate limit of " + number_text(limits.max_coordinate));
+  }
+  return v;
+}
+
+Pose2 pose(const Fields& f, const char* key, const LogLimits& limits) {
   const std::vector<double> v = f.numbers(key, 3);
-  return {v[0], v[1], v[2]};
+  const std::string name = json_support::key_name(key);
+  return {coordinate(f, v[0], name + "[0]", limits), coordinate(f, v[1], name + "[1]", limits), v[2]};
 }
 
 // A required, non-empty array of at most `limit` elements under `key` of the top level.
@@ -37,7 +46,7 @@ const Json& section(const Fields& top, const char* key, const char* what, std::s
 }
 
 Frame parse_frame(const Json& j, const std::string& source, std::size_t index, const SonarLog& log,
-                  double previous_t) {
+                  double previous_t, const LogLimits& limits) {
   const Fields f(j, source, "frame " + std::to_string(index));
   Frame frame;
   frame.t = f.number("t");
@@ -45,7 +54,7 @@ Frame parse_frame(const Json& j, const std::string& source, std::size_t index, c
     f.fail("t = " + number_text(frame.t) + " is before frame " + std::to_string(index - 1) +
            "'s t = " + number_text(previous_t) + " (frames out of time order)");
   }
-  frame.odom = pose(f, "odom");
+  frame.odom = pose(f, "odom", limits);
 
   const Json* ranges = f.get("ranges");
   if (!ranges) f.fail("\"ranges\" is missing");
@@ -74,7 +83,7 @@ Frame parse_frame(const Json& j, const std::string& source, std::size_t index, c
   }
 
   // "truth" is optional; null is taken as absent (a writer's way to say "unknown").
-  if (const Json* truth = f.get("truth"); truth && !truth->is_null()) frame.truth = pose(f, "truth");
+  if (const Json* truth = f.get("truth"); truth && !truth->is_null()) frame.truth = pose(f, "truth", limits);
   return frame;
 }
 
@@ -96,7 +105,8 @@ SonarLog parse_log(std::string_view text, const std::string& source, const LogLi
   log.sensors.reserve(sensors.size());
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     const Fields s(sensors[i], source, "sensor " + std::to_string(i));
-    log.sensors.push_back({s.number("x"), s.number("y"), s.number("theta")});
+    log.sensors.push_back({coordinate(s, s.number("x"), "\"x\"", limits),
+                           coordinate(s, s.number("y"), "\"y\"", limits), s.number("theta")});
   }
 
   log.min_range = top.number_or("min_range", 0.0);
@@ -115,7 +125,7 @@ SonarLog parse_log(std::string_view text, const std::string& source, const LogLi
   log.frames.reserve(frames.size());
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const double previous_t = k > 0 ? log.frames.back().t : 0.0;
-    log.frames.push_back(parse_frame(frames[k], source, k, log, previous_t));
+    log.frames.push_back(parse_frame(frames[k], source, k, log, previous_t, limits));
   }
   return log;
 }

@@ -26,10 +26,14 @@ struct SonarLog {
 };
 
 struct LogLimits {
-  std::size_t max_bytes = 256u << 20;
+  // Read whole and parsed as a DOM, which costs about 9 bytes per byte of text (a 60 MB log of
+  // 24 sonars peaks at 540 MB), so a larger file is refused before reading. 64 MiB holds 250,000
+  // frames of 24 sonars: 7 hours at 10 Hz.
+  std::size_t max_bytes = 64u << 20;
   std::size_t max_sensors = 1024;
   std::size_t max_frames = 10000000;
   double max_range_limit = 1000.0;  // metres: a larger max_range is rejected as absurd
+  double max_coordinate = 1.0e6;    // metres: |x| and |y| of sensor mounts, odom and truth
 };
 
 SonarLog parse_log(std::string_view text, const std::string& source, const LogLimits& limits = {});

@@ -1,8 +1,10 @@
 #include "maps/free_space.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "geometry/distances.h"
 #include "geometry/errors.h"
@@ -44,6 +46,54 @@ Pose2 random_free_pose(const FeatureMap& map, std::mt19937_64& rng, double clear
     if (is_free(map, p, clearance)) return {p.x(), p.y(), theta};
   }
   throw InputError("map '" + map.name + "': no free space found (the walls must form closed polygons)");
+}
+
+FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double cell, double clearance,
+                   std::size_t max_cells) {
+  if (!(cell > 0.0) || !(clearance >= 0.0) || box.isEmpty()) throw ConfigError("free_grid: need cell > 0, clearance >= 0 and a box");
+  FreeGrid g;
+  g.origin = box.min();
+  g.cell = cell;
+  g.nx = std::max(1, static_cast<int>(std::ceil(box.sizes().x() / cell)));
+  g.ny = std::max(1, static_cast<int>(std::ceil(box.sizes().y() / cell)));
+  if (double(g.nx) * g.ny > double(max_cells))
+    throw ConfigError("free_grid: " + std::to_string(g.nx) + " x " + std::to_string(g.ny) + " cells exceed the limit");
+  g.free.assign(std::size_t(g.nx) * g.ny, 0);
+  // Parity: a centre is inside when the ray towards +x crosses the walls an odd number of times.
+  std::vector<double> xs;
+  for (int j = 0; j < g.ny; ++j) {
+    const double y = g.centre(0, j).y();
+    xs.clear();
+    for (const Feature& f : map.features) {
+      const Target& t = f.target;
+      if (t.type == TargetType::Plane && (t.a.y() > y) != (t.b.y() > y))
+        xs.push_back(t.a.x() + (y - t.a.y()) * (t.b.x() - t.a.x()) / (t.b.y() - t.a.y()));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.centre(i, j).x();
+      const auto right = xs.end() - std::upper_bound(xs.begin(), xs.end(), x);
+      g.free[std::size_t(j) * g.nx + i] = right % 2 == 1;
+    }
+  }
+  // Clearance: each wall or cylinder blocks the centres closer than `clearance`.
+  for (const Feature& f : map.features) {
+    const Target& t = f.target;
+    if (!t.occludes()) continue;
+    Eigen::AlignedBox2d near(t.a);
+    near.extend(t.type == TargetType::Plane ? t.b : t.a);
+    const double reach = clearance + (t.type == TargetType::Cylinder ? t.radius : 0.0);
+    near.min().array() -= reach;
+    near.max().array() += reach;
+    const int i0 = std::max(0, int(std::floor((near.min().x() - g.origin.x()) / cell - 0.5)));
+    const int i1 = std::min(g.nx - 1, int(std::ceil((near.max().x() - g.origin.x()) / cell - 0.5)));
+    const int j0 = std::max(0, int(std::floor((near.min().y() - g.origin.y()) / cell - 0.5)));
+    const int j1 = std::min(g.ny - 1, int(std::ceil((near.max().y() - g.origin.y()) / cell - 0.5)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (distance_to(t, g.centre(i, j)) < clearance) g.free[std::size_t(j) * g.nx + i] = 0;
+  }
+  return g;
 }
 
 }  // namespace echoloc

@@ -52,6 +52,7 @@ class Builder final : public nlohmann::json_sax<Json> {
 
   Json root;
   bool too_deep = false;
+  std::optional<std::string> duplicate_key;
   struct Problem {
     std::string kind, detail;
   };
@@ -78,6 +79,10 @@ class Builder final : public nlohmann::json_sax<Json> {
   bool end_array() override { return close(); }
 
   bool key(string_t& k) override {
+    if (stack_.back()->contains(k)) {  // {"r": 1, "r": -1}: which one was meant?
+      duplicate_key = k;
+      return false;
+    }
     if (stack_.size() == 1) {  // a key of the top-level object
       section_ = -1;
       inside_ = false;
@@ -238,6 +243,9 @@ Json parse(std::string_view text, const std::string& source, std::size_t max_byt
   if (builder.too_deep) {
     fail(source, builder.where(), "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
   }
+  if (builder.duplicate_key) {
+    fail(source, builder.where(), "duplicate key " + quote(*builder.duplicate_key) + " in one object");
+  }
   if (!ok || builder.error) {
     const std::size_t byte = builder.error ? builder.error->first : 0;
     const Builder::Problem problem = builder.error ? builder.error->second : Builder::Problem{"syntax error", ""};
@@ -246,10 +254,12 @@ Json parse(std::string_view text, const std::string& source, std::size_t max_byt
     const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
     const std::size_t nl = at == 0 ? std::string_view::npos : text.rfind('\n', at - 1);
     const std::size_t column = nl == std::string_view::npos ? at + 1 : at - nl;
+    // nlohmann reads a NUL byte as the end of the input; say what is really there.
+    const std::string detail = at < text.size() && text[at] == '\0' ? "a NUL byte (not allowed in JSON text)" : problem.detail;
     fail(source, builder.where(),
          "not JSON: " + problem.kind + " at byte " + std::to_string(byte) + " (line " +
              std::to_string(line) + ", column " + std::to_string(column) + ")" +
-             (problem.detail.empty() ? "" : ": " + problem.detail));
+             (detail.empty() ? "" : ": " + detail));
   }
   return std::move(builder.root);
 }

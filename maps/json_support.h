@@ -37,7 +37,8 @@ std::string read_file(const std::string& path, std::size_t max_bytes);
 // Writes text to path; throws Error("<path>: cannot write: ...") on failure.
 void write_file(const std::string& path, const std::string& text);
 
-// Strict JSON (no comments, no trailing content) with the size and depth limits.
+// Strict JSON (no comments, no trailing content, no key twice in one object) with the size and
+// depth limits.
 Json parse(std::string_view text, const std::string& source, std::size_t max_bytes,
            std::initializer_list<Section> sections);
 

@@ -4,7 +4,7 @@ list(FILTER sources EXCLUDE REGEX ".*/main\\.cc$")
 add_library(echoloc_pipeline STATIC ${sources})
 target_include_directories(echoloc_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(echoloc_pipeline PUBLIC echoloc_relocation echoloc_local_mapping
-                      Boost::program_options PRIVATE nlohmann_json::nlohmann_json)
+                      Boost::program_options pugixml::pugixml PRIVATE nlohmann_json::nlohmann_json)
 echoloc_warnings(echoloc_pipeline)
 
 add_executable(echoloc main.cc)

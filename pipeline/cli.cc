@@ -15,8 +15,12 @@
 #include "maps/derive.h"
 #include "maps/environments.h"
 #include "maps/feature_map.h"
+#include "maps/json_support.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/mcl_options.h"
 #include "pipeline/options.h"
+#include "pipeline/progress.h"
+#include "pipeline/report.h"
 #include "pipeline/result_json.h"
 #include "relocation/align.h"
 #include "relocation/relocate.h"
@@ -45,7 +49,7 @@ int relocate(const std::vector<std::string>& args, Context& ctx) {
   const FrameRange range = vm.count("frame") ? FrameRange{vm["frame"].as<int>(), vm["frame"].as<int>()}
                                              : parse_frames(vm["frames"].as<std::string>());
   if (range.first < 0) throw UsageError("--frame must be zero or more");
-  const Relocator relocator(make_scene(map), ro.config(vm, log));
+  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
   const std::vector<Observation> obs = observations(log, range.first, range.last);
   const auto started = Clock::now();
   const RelocationResult result = relocator.relocate(obs);
@@ -62,6 +66,7 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
       ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
       ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
       ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+  desc.add(progress_options());
   desc.add(ro.describe());
   po::variables_map vm;
   if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx)) return 0;
@@ -70,7 +75,7 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   if (stride < 1) throw UsageError("--stride must be at least 1");
   const FeatureMap map = read_map(required(vm, "map"));
   const SonarLog log = read_log(required(vm, "log"));
-  const Relocator relocator(make_scene(map), ro.config(vm, log));
+  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
   const int frames = static_cast<int>(log.frames.size());
   if (window > frames) throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
   const std::string out_path = vm["out"].as<std::string>();
@@ -80,13 +85,19 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
     if (!file) throw InputError(out_path + ": cannot open for writing");
   }
   std::ostream& out = out_path == "-" ? ctx.out : file;
-  for (int last = window - 1; last < frames; last = last < frames - stride ? last + stride : frames) {
+  Progress progress(ctx.err, "batch", verbosity(vm), is_terminal(ctx.err));
+  const int segments = (frames - window) / stride + 1;
+  for (int last = window - 1, done = 0; last < frames; last = last < frames - stride ? last + stride : frames) {
     const int first = last - window + 1;
     const std::vector<Observation> obs = observations(log, first, last);
     const auto started = Clock::now();
     const RelocationResult result = relocator.relocate(obs);
-    out << result_json(first, last, result, ms_since(started), map, obs).dump() << "\n";
+    const double ms = ms_since(started);
+    out << result_json(first, last, result, ms, map, obs).dump() << "\n";
+    progress.step(++done, segments, "frames " + std::to_string(first) + ".." + std::to_string(last) + ": " +
+                                        std::to_string(result.solutions.size()) + " solutions, " + std::to_string(std::lround(ms)) + " ms");
   }
+  progress.finish();
   out.flush();
   if (!out) throw InputError(out_path + ": write failed");
   return 0;
@@ -117,11 +128,13 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
 }
 
 int map_command(const std::vector<std::string>& args, Context& ctx) {
-  if (args.empty()) throw UsageError("missing map subcommand (derive or make; try echoloc map --help)");
+  if (args.empty()) throw UsageError("missing map subcommand (derive, make or extract; try echoloc map --help)");
   if (args[0] == "--help" || args[0] == "-h") {
     ctx.out << "usage: echoloc map derive --map IN --out OUT\n"
+               "       echoloc map extract (--carmen FILE | --log FILE) --out MAP [options]\n"
                "       echoloc map make --env NAME --out OUT\n\n"
                "  derive   add the corners and edges where the map's walls meet\n"
+               "  extract  build a map from laser scans at known poses (a CARMEN log) or a sonar log with truth\n"
                "  make     write one of the shipped environments (";
     for (const std::string& n : environment_names()) ctx.out << (n == environment_names().front() ? "" : ", ") << n;
     ctx.out << ")\n";
@@ -144,7 +157,8 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
     write_map(make_environment(required(vm, "env")).map, out);
     return 0;
   }
-  throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive or make)");
+  if (args[0] == "extract") return map_extract(std::vector<std::string>(args.begin() + 1, args.end()), ctx);
+  throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive, make or extract)");
 }
 
 int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
@@ -158,22 +172,46 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
       ("stride", po::value(&ec.stride)->default_value(ec.stride), "S: frames between segment ends")
       ("success-xy", po::value(&ec.success_xy)->default_value(ec.success_xy), "metres: a solution this close is correct")
       ("success-theta-deg", po::value(&success_theta_deg)->default_value(success_theta_deg), "degrees: ... and this close in heading")
-      ("json", po::bool_switch(), "print the figures as JSON instead of a table");
+      ("json", po::bool_switch(), "print the figures as JSON instead of a table")
+      ("method", po::value<std::string>()->default_value("search"), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
+      ("html", po::value<std::string>(), "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
+  desc.add(progress_options());
   desc.add(ro.describe());
+  MclOptions mo;
+  desc.add(mo.describe());
   po::variables_map vm;
-  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [options]", desc, args, vm, ctx)) return 0;
+  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]", desc, args, vm, ctx)) return 0;
+  const std::string method = vm["method"].as<std::string>();
+  if (method != "search" && method != "mcl" && method != "both") throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  if (vm.count("html") && method != "search") throw UsageError("--html reports --method search only");
   if (ec.window < 1 || ec.stride < 1) throw UsageError("--window and --stride must be at least 1");
   if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0)) throw UsageError("--success-xy and --success-theta-deg must be positive");
   ec.success_theta = success_theta_deg * std::numbers::pi / 180.0;
   const std::string map_path = required(vm, "map"), log_path = required(vm, "log");
   const FeatureMap map = read_map(map_path);
   const SonarLog log = read_log(log_path);
-  const Relocator relocator(make_scene(map), ro.config(vm, log));
+  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
+  if (method != "search")
+    return evaluate_baseline(method, mo.config(vm, log), relocator, map, log, ec, map_path, log_path, vm["json"].as<bool>(), ctx);
   std::vector<SegmentOutcome> outcomes;
+  Progress progress(ctx.err, "evaluate", verbosity(vm), is_terminal(ctx.err));
+  const auto report = [&](const SegmentOutcome& o, int done, int total) {
+    progress.step(done, total, "frames " + std::to_string(o.first) + ".." + std::to_string(o.last) + ": " +
+                                   std::to_string(o.solutions) + " solutions, correct rank " + std::to_string(o.correct_rank) +
+                                   ", " + std::to_string(std::lround(o.elapsed_ms)) + " ms");
+  };
   try {
-    outcomes = evaluate(search_method(relocator, log), log, ec);
+    outcomes = evaluate(search_method(relocator, log), log, ec, report);
   } catch (const InputError& e) {
     throw InputError(log_path + ": " + e.what());
+  }
+  progress.finish();
+  if (vm.count("html")) {
+    ReportConfig rc;
+    rc.details = {{"map", map_path}, {"log", log_path}, {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
+    rc.evaluation = ec;
+    rc.render.beta = relocator.relocator().config().beta;
+    json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
   }
   const EvaluationSummary summary = summarize(outcomes);
   if (vm["json"].as<bool>()) {
@@ -197,9 +235,12 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"relocate", {relocate, "relocate from one scan (--frame K) or a segment (--frames A:B)"}},
       {"batch", {batch, "relocate every segment of a log, one JSON line each"}},
       {"align", {align_maps, "place a local feature map in a global one"}},
+      {"local-map", {local_map, "fuse the returns of frames A..B into a local feature map"}},
       {"map", {map_command, "map tools: derive corners and edges from walls, make a shipped environment"}},
       {"evaluate", {evaluate_command, "relocate every segment of a log and score against its truth"}},
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
+      {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
+      {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
   };
   return c;
 }

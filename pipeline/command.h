@@ -28,5 +28,9 @@ bool parse(const std::string& usage, boost::program_options::options_description
 std::string required(const boost::program_options::variables_map& vm, const char* name);
 
 int simulate(const std::vector<std::string>& args, Context& ctx);
+int local_map(const std::vector<std::string>& args, Context& ctx);
+int render(const std::vector<std::string>& args, Context& ctx);
+int map_extract(const std::vector<std::string>& args, Context& ctx);     // echoloc map extract
+int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
 
 }  // namespace echoloc

@@ -25,7 +25,12 @@ SegmentMethod search_method(const Relocator& relocator, const SonarLog& log) {
   return [&relocator, &log](int first, int last) { return relocator.relocate(observations(log, first, last)); };
 }
 
-std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config) {
+SegmentMethod search_method(const SegmentRelocator& relocator, const SonarLog& log) {
+  return [&relocator, &log](int first, int last) { return relocator.relocate(observations(log, first, last)); };
+}
+
+std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
+                                     const SegmentObserver& observer) {
   if (config.window < 1 || config.stride < 1) throw ConfigError("window and stride must be at least 1");
   const int frames = static_cast<int>(log.frames.size());
   if (config.window > frames) throw ConfigError("window " + std::to_string(config.window) + " exceeds the log's " + std::to_string(frames) + " frames");
@@ -55,6 +60,7 @@ std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog
       if (o.correct_rank == 0 && dxy <= config.success_xy && dth <= config.success_theta) o.correct_rank = k + 1;
     }
     out.push_back(o);
+    if (observer) observer(out.back(), static_cast<int>(out.size()), (frames - config.window) / config.stride + 1);
   }
   return out;
 }

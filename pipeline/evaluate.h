@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "data/sonar_log.h"
+#include "pipeline/segment_relocation.h"
 #include "relocation/relocate.h"
 
 namespace echoloc {
@@ -44,9 +45,15 @@ using SegmentMethod = std::function<RelocationResult(int first, int last)>;
 
 // The search of relocation/relocate.h over the observations of each segment.
 SegmentMethod search_method(const Relocator& relocator, const SonarLog& log);
+// Segment relocation (pipeline/segment_relocation.h): the local map for windows of frames.
+SegmentMethod search_method(const SegmentRelocator& relocator, const SonarLog& log);
+
+// Called after each segment: its outcome, segments done so far and in all (progress reports).
+using SegmentObserver = std::function<void(const SegmentOutcome& outcome, int done, int total)>;
 
 // Throws InputError if a frame used lacks truth, ConfigError for a bad window or stride.
-std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config);
+std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
+                                     const SegmentObserver& observer = {});
 EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes);
 
 // A readable table, and the same figures as JSON (with the per-segment list).

@@ -28,7 +28,9 @@ po::options_description RelocationOptions::describe() {
       ("refine-rounds", po::value(&c_.refine_rounds)->default_value(c_.refine_rounds), "re-match and re-solve rounds in refinement")
       ("unique-features", po::bool_switch(&c_.unique_features), "each feature explains at most one return")
       ("max-solutions", po::value(&c_.max_solutions)->default_value(c_.max_solutions), "return at most this many solutions (0: all)")
-      ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)");
+      ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
+      ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
+      ("no-fallback", po::bool_switch(&no_fallback_), "segments: do not fall back to the search when the local map gives no solution");
   return d;
 }
 
@@ -47,6 +49,15 @@ RelocationConfig RelocationOptions::config(const po::variables_map& vm, const So
   c.max_range = vm.count("max-range") ? vm["max-range"].as<double>() : log.max_range;
   c.validate();
   return c;
+}
+
+SegmentConfig RelocationOptions::segment() const {
+  SegmentConfig s;
+  if (segment_method_ != "local-map" && segment_method_ != "search")
+    throw ConfigError("--segment-method must be local-map or search, not '" + segment_method_ + "'");
+  s.use_local_map = segment_method_ == "local-map";
+  s.fallback_search = !no_fallback_;
+  return s;
 }
 
 FrameRange parse_frames(const std::string& text) {

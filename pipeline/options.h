@@ -6,6 +6,7 @@
 #include <string>
 
 #include "data/sonar_log.h"
+#include "pipeline/segment_relocation.h"
 #include "relocation/config.h"
 
 namespace echoloc {
@@ -16,11 +17,15 @@ class RelocationOptions {
   boost::program_options::options_description describe();
   // The config from the parsed options; range limits not given come from the log.
   RelocationConfig config(const boost::program_options::variables_map& vm, const SonarLog& log) const;
+  // How segments (several frames) are relocated.
+  SegmentConfig segment() const;
 
  private:
   RelocationConfig c_;
   double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, bearing_sigma_deg_ = 14.43, angle_sigma_deg_ = 1.0;
   std::string loss_ = "huber";
+  std::string segment_method_ = "local-map";
+  bool no_fallback_ = false;
 };
 
 struct FrameRange {

@@ -424,14 +424,39 @@ class Search {
 
 }  // namespace
 
+namespace {
+
+const AlignConfig& validated(const AlignConfig& config) {
+  validate(config);
+  return config;
+}
+
+std::vector<Item> checked_items(const FeatureMap& map, const char* which) {
+  std::vector<Item> items = items_of(map);
+  check_map(items, which);
+  return items;
+}
+
+GlobalIndex make_index(std::vector<Item> global, double reach, const AlignConfig& config) {
+  return GlobalIndex(std::move(global), reach, config.min_crossing_angle, config.position_tolerance,
+                     std::max(1.0, 4.0 * config.position_tolerance));
+}
+
+RelocationResult run(const GlobalIndex& index, const std::vector<Item>& local, const AlignConfig& config,
+                     std::chrono::steady_clock::time_point start) {
+  Search search(index, local, config);
+  search.run(start);
+  return search.finish();
+}
+
+}  // namespace
+
 RelocationResult align(const FeatureMap& global, const FeatureMap& local,
                        const AlignConfig& config) {
   const auto start = std::chrono::steady_clock::now();  // the deadline counts the indexing too
   validate(config);
-  std::vector<Item> global_items = items_of(global);
-  const std::vector<Item> local_items = items_of(local);
-  check_map(global_items, "global");
-  check_map(local_items, "local");
+  std::vector<Item> global_items = checked_items(global, "global");
+  const std::vector<Item> local_items = checked_items(local, "local");
 
   // Global pairs farther apart than any local pair used (+ 2 x tolerance) can never be paired.
   Eigen::AlignedBox2d local_box;
@@ -441,13 +466,20 @@ RelocationResult align(const FeatureMap& global, const FeatureMap& local,
   }
   const double reach = std::min(local_box.diagonal().norm(), config.max_pair_distance) +
                        2.0 * config.position_tolerance;
-  const GlobalIndex index(std::move(global_items), reach, config.min_crossing_angle,
-                          config.position_tolerance,
-                          std::max(1.0, 4.0 * config.position_tolerance));
+  return run(make_index(std::move(global_items), reach, config), local_items, config, start);
+}
 
-  Search search(index, local_items, config);
-  search.run(start);
-  return search.finish();
+Aligner::Aligner(const FeatureMap& global, const AlignConfig& config)
+    : config_(validated(config)),
+      index_(std::make_unique<const GlobalIndex>(make_index(
+          checked_items(global, "global"), config.max_pair_distance + 2.0 * config.position_tolerance, config))) {}
+
+Aligner::~Aligner() = default;
+Aligner::Aligner(Aligner&&) noexcept = default;
+
+RelocationResult Aligner::align(const FeatureMap& local) const {
+  const auto start = std::chrono::steady_clock::now();
+  return run(*index_, checked_items(local, "local"), config_, start);
 }
 
 }  // namespace echoloc

@@ -58,6 +58,8 @@
 // that refinement, and one that moves no local feature more than position_tolerance / 2 from an
 // already refined pose takes that pose's outcome (its matches there would be the same). Both
 // still count in the solution's cluster_size.
+#include <memory>
+
 #include "maps/feature_map.h"
 #include "relocation/solution.h"
 
@@ -114,5 +116,27 @@ void validate(const AlignConfig& config);
 // invalid config and InputError if either map is empty. Thread-safe; never prints.
 RelocationResult align(const FeatureMap& global, const FeatureMap& local,
                        const AlignConfig& config = {});
+
+namespace alignment {
+class GlobalIndex;
+}
+
+// The global map indexed once (pair tables up to max_pair_distance), for aligning many local
+// maps: the same search as align(), without rebuilding the index per call. Thread-safe.
+class Aligner {
+ public:
+  // Throws ConfigError for an invalid config and InputError for an empty or degenerate map.
+  Aligner(const FeatureMap& global, const AlignConfig& config = {});
+  ~Aligner();
+  Aligner(Aligner&&) noexcept;
+
+  // As align(global, local, config). Throws InputError for an empty or degenerate local map.
+  RelocationResult align(const FeatureMap& local) const;
+  const AlignConfig& config() const { return config_; }
+
+ private:
+  AlignConfig config_;
+  std::unique_ptr<const alignment::GlobalIndex> index_;
+};
 
 }  // namespace echoloc

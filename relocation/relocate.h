@@ -35,10 +35,20 @@ class Relocator {
 
   RelocationResult relocate(std::span<const Observation> observations) const;
 
+  // Steps 3-5 only, from given trial poses (hypotheses found another way, e.g. by aligning a
+  // local map): each pose's returns are matched, refined and re-matched, pruned by N/Delta,
+  // clustered and ranked exactly as the search's own trial poses. Each pose's heading is
+  // trusted to +-heading_tolerance (radians): matches must agree with a heading in that
+  // interval (Eq. 3.2), as a search trial pose's must with its generating pair's.
+  RelocationResult verify(std::span<const Observation> observations, std::span<const Pose2> poses,
+                          double heading_tolerance) const;
+
   const Scene& scene() const { return scene_; }
   const RelocationConfig& config() const { return config_; }
 
  private:
+  struct Search;
+
   Scene scene_;
   RelocationConfig config_;
   std::vector<Face> faces_;

@@ -4,7 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libcgal-dev libeigen3-dev libceres-dev libboost-program-options-dev
-          nlohmann-json3-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev python3)
+          nlohmann-json3-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev python3
+          libpugixml-dev chromium libpng-dev
+          clang libclang-rt-14-dev)  # clang: libFuzzer and sanitizers (scripts/fuzz.sh, sanitize.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

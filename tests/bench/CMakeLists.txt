@@ -2,7 +2,8 @@
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 if(bench_sources)
-  add_executable(echoloc_bench ${bench_sources} ${PROJECT_SOURCE_DIR}/tests/support/scenes.cc)
+  add_executable(echoloc_bench ${bench_sources} ${PROJECT_SOURCE_DIR}/tests/support/scenes.cc
+                 ${PROJECT_SOURCE_DIR}/tests/support/adversarial.cc)
   target_include_directories(echoloc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(echoloc_bench PRIVATE echoloc_pipeline benchmark::benchmark)
   echoloc_warnings(echoloc_bench)

@@ -1,0 +1,343 @@
+#include "local_mapping/local_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <unordered_map>
+
+#include "local_mapping/fusion.h"
+
+namespace echoloc {
+namespace {
+using namespace fusion;
+
+// A hypothesised target: a line, or a point (radius 0) or circle.
+struct Hypothesis {
+  bool plane = true;
+  Line line;
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+  double rms = 0.0;
+};
+
+bool agrees(const Hypothesis& h, const Ray& r, double cos_half) {
+  return h.plane ? fusion::agrees(h.line, r, cos_half) : fusion::agrees(h.p, r, cos_half, h.radius);
+}
+
+// Uniform grid over sensor positions, for the rays near a place.
+class RayGrid {
+ public:
+  RayGrid(const std::vector<Ray>& rays, double cell) : cell_(cell) {
+    for (int k = 0; k < int(rays.size()); ++k) cells_[key(rays[k].s)].push_back(k);
+  }
+  template <typename F>
+  void near(const Eigen::Vector2d& s, F&& visit) const {
+    const long long ix = std::llround(std::floor(s.x() / cell_)), iy = std::llround(std::floor(s.y() / cell_));
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy) {
+        const auto it = cells_.find(pack(ix + dx, iy + dy));
+        if (it != cells_.end())
+          for (int k : it->second) visit(k);
+      }
+  }
+
+ private:
+  static long long pack(long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); }
+  long long key(const Eigen::Vector2d& s) const {
+    return pack(std::llround(std::floor(s.x() / cell_)), std::llround(std::floor(s.y() / cell_)));
+  }
+  double cell_;
+  std::unordered_map<long long, std::vector<int>> cells_;
+};
+
+class Builder {
+ public:
+  Builder(std::span<const Observation> observations, const LocalMapConfig& config)
+      : config_(config), cos_half_(std::cos(0.5 * config.beta)) {
+    for (int k = 0; k < int(observations.size()); ++k) {
+      const Observation& o = observations[k];
+      if (!(o.range > 0.0) || !(o.range <= config.max_range) || !o.sensor.finite()) continue;
+      Ray r;
+      r.s = o.sensor.translation();
+      r.u = {std::cos(o.sensor.theta), std::sin(o.sensor.theta)};
+      r.range = o.range;
+      r.tolerance = config.range_tolerance + config.range_tolerance_per_metre * o.range +
+                    config.drift_per_metre * std::max(0.0, o.travelled);
+      rays_.push_back(r);
+      index_.push_back(k);
+    }
+    assigned_.assign(rays_.size(), false);
+  }
+
+  LocalMap run() {
+    const RayGrid grid(rays_, config_.max_pair_baseline);
+    hypothesise(grid);
+    select(grid);
+    for (int k = 0; k < int(rays_.size()); ++k)
+      if (!assigned_[k]) map_.unexplained.push_back(index_[k]);
+    return std::move(map_);
+  }
+
+ private:
+  // Hypotheses from pairs of nearby rays, each voted for by the rays near the pair.
+  void hypothesise(const RayGrid& grid) {
+    std::vector<int> near;
+    for (int i = 0; i < int(rays_.size()); ++i) {
+      const Ray& a = rays_[i];
+      near.clear();
+      grid.near(a.s, [&](int k) { near.push_back(k); });
+      for (int j : near) {
+        if (j <= i) continue;
+        const Ray& b = rays_[j];
+        const double baseline = (a.s - b.s).norm();
+        if (baseline < config_.min_pair_baseline || baseline > config_.max_pair_baseline) continue;
+        if (std::abs(a.range - b.range) > baseline + a.tolerance + b.tolerance) continue;
+        // Both cones must hold the target: their axes differ by at most beta, plus the angle
+        // the baseline subtends at the target (points).
+        const double spread = config_.beta + baseline / std::min(a.range, b.range);
+        if (spread < std::numbers::pi && a.u.dot(b.u) < std::cos(spread)) continue;
+        Line lines[2];
+        for (int t = 0, n = common_tangents(a, b, lines); t < n; ++t) {
+          Hypothesis h;
+          h.line = lines[t];
+          if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near);
+        }
+        Eigen::Vector2d points[2];
+        for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
+          Hypothesis h;
+          h.plane = false;
+          h.p = points[t];
+          if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near);
+        }
+      }
+    }
+  }
+
+  void vote(const Hypothesis& h, const std::vector<int>& near) {
+    int votes = 0;
+    for (int k : near) votes += agrees(h, rays_[k], cos_half_);
+    if (votes < config_.min_support) return;
+    queue_.push({votes, int(hypotheses_.size())});
+    hypotheses_.push_back(h);
+  }
+
+  // The unassigned rays agreeing with h (all of them, not only those near its pair).
+  std::vector<int> support_of(const Hypothesis& h) const {
+    std::vector<int> out;
+    for (int k = 0; k < int(rays_.size()); ++k)
+      if (!assigned_[k] && agrees(h, rays_[k], cos_half_)) out.push_back(k);
+    return out;
+  }
+
+  std::vector<Ray> rays_of(const std::vector<int>& support) const {
+    std::vector<Ray> out;
+    for (int k : support) out.push_back(rays_[k]);
+    return out;
+  }
+
+  // Fit the model to its support and gather the support again, twice.
+  std::vector<int> refit(Hypothesis& h, std::vector<int> support) const {
+    for (int round = 0; round < 2 && int(support.size()) >= 3; ++round) {
+      const std::vector<Ray> rays = rays_of(support);
+      if (h.plane) {
+        const LineFit f = fit_line(rays, h.line);
+        h.line = f.line;
+        h.rms = f.rms;
+      } else {
+        const PointFit f = fit_point(rays, h.p, h.radius > 0.0, h.radius);
+        h.p = f.p;
+        h.radius = f.radius;
+        h.rms = f.rms;
+      }
+      support = support_of(h);
+    }
+    return support;
+  }
+
+  // The same rays explained by the other model (plane <-> point).
+  Hypothesis alternative(const Hypothesis& h, const std::vector<int>& support) const {
+    Hypothesis alt;
+    alt.plane = !h.plane;
+    if (alt.plane) {  // normal: mean direction from the sensors to the point
+      Eigen::Vector2d n = Eigen::Vector2d::Zero();
+      for (int k : support) n += (h.p - rays_[k].s).normalized();
+      alt.line.n = n.normalized();
+      double c = 0.0;
+      for (int k : support) c += alt.line.n.dot(rays_[k].s) + rays_[k].range;
+      alt.line.c = c / double(support.size());
+    } else {  // the mean specular point
+      Eigen::Vector2d p = Eigen::Vector2d::Zero();
+      for (int k : support) p += foot(h.line, rays_[k].s);
+      alt.p = p / double(support.size());
+    }
+    return alt;
+  }
+
+  // The widest spread of the views' positions, and of their directions seen from a point.
+  double view_baseline(const std::vector<int>& support) const {
+    double widest = 0.0;
+    for (std::size_t i = 0; i < support.size(); ++i)
+      for (std::size_t j = i + 1; j < support.size(); ++j)
+        widest = std::max(widest, (rays_[support[i]].s - rays_[support[j]].s).norm());
+    return widest;
+  }
+  double view_angle(const Eigen::Vector2d& p, const std::vector<int>& support) const {
+    double lo = 1e9, hi = -1e9;
+    const Eigen::Vector2d ref = (rays_[support.front()].s - p).normalized();
+    for (int k : support) {
+      const Eigen::Vector2d d = (rays_[k].s - p).normalized();
+      const double a = std::atan2(ref.x() * d.y() - ref.y() * d.x(), ref.dot(d));
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+    return hi - lo;
+  }
+
+  // The rms of the residuals in units of each return's tolerance.
+  double normalized_rms(const Hypothesis& h, const std::vector<int>& support) const {
+    double sum = 0.0;
+    for (int k : support) {
+      const Ray& r = rays_[k];
+      const double e = h.plane ? line_residual(h.line, r) : point_residual(h.p, r, h.radius);
+      sum += (e / r.tolerance) * (e / r.tolerance);
+    }
+    return std::sqrt(sum / double(support.size()));
+  }
+
+  // The better-supported of the hypothesis and its alternative model (ties: smaller rms).
+  std::vector<int> classify(Hypothesis& h) const {
+    std::vector<int> support = refit(h, support_of(h));
+    if (int(support.size()) < 3) return support;
+    Hypothesis alt = alternative(h, support);
+    std::vector<int> alt_support = refit(alt, support_of(alt));
+    if (alt_support.size() > support.size() || (alt_support.size() == support.size() && alt.rms < h.rms)) {
+      h = alt;
+      support = std::move(alt_support);
+    }
+    if (!h.plane && int(support.size()) >= 3 && view_angle(h.p, support) >= config_.min_cylinder_view_angle) {
+      Hypothesis circle = h;
+      circle.radius = config_.min_cylinder_radius;
+      std::vector<int> circle_support = refit(circle, support);
+      if (circle.radius >= config_.min_cylinder_radius && circle.radius <= config_.max_cylinder_radius &&
+          circle_support.size() >= support.size() && circle.rms < h.rms) {
+        h = circle;
+        support = std::move(circle_support);
+      }
+    }
+    return support;
+  }
+
+  // Lazy greedy: the strongest hypothesis first; its support is recounted among the rays
+  // still free, and it is accepted only while it still beats the next one's (stale) votes.
+  void select(const RayGrid&) {
+    while (!queue_.empty()) {
+      const auto [votes, index] = queue_.top();
+      queue_.pop();
+      Hypothesis h = hypotheses_[index];
+      const std::vector<int> support = classify(h);
+      const int count = int(support.size());
+      if (count < config_.min_support || view_baseline(support) < config_.min_view_baseline ||
+          normalized_rms(h, support) > config_.max_normalized_rms)
+        continue;
+      if (!queue_.empty() && count < queue_.top().first) {  // weaker now: wait its turn
+        queue_.push({count, int(hypotheses_.size())});
+        hypotheses_.push_back(h);
+        continue;
+      }
+      accept(h, support);
+    }
+  }
+
+  void accept(const Hypothesis& h, const std::vector<int>& support) {
+    if (!h.plane) return add_point(h, support);
+    // One wall per run of specular points without a gap wider than max_plane_gap; runs too
+    // small to be a feature leave their returns free for others.
+    const Eigen::Vector2d along(-h.line.n.y(), h.line.n.x());
+    std::vector<std::pair<double, int>> feet;
+    for (int k : support) feet.emplace_back(along.dot(foot(h.line, rays_[k].s)), k);
+    std::sort(feet.begin(), feet.end());
+    std::vector<int> run;
+    for (std::size_t i = 0; i < feet.size(); ++i) {
+      run.push_back(feet[i].second);
+      if (i + 1 == feet.size() || feet[i + 1].first - feet[i].first > config_.max_plane_gap) {
+        if (int(run.size()) >= 3) add_plane(h, run);
+        run.clear();
+      }
+    }
+  }
+
+  void add_plane(const Hypothesis& h, std::vector<int> support) {
+    LocalFeature f;
+    const std::vector<Ray> rays = rays_of(support);
+    const LineFit fit = fit_line(rays, h.line);
+    const Eigen::Vector2d along(-fit.line.n.y(), fit.line.n.x());
+    double lo = 1e18, hi = -1e18;
+    const Eigen::Vector2d origin = foot(fit.line, rays.front().s);
+    for (const Ray& r : rays) {
+      const double t = along.dot(foot(fit.line, r.s) - origin);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    const double pad = std::max(0.0, 0.5 * (kMinPlaneLength - (hi - lo)));
+    // a -> b runs along `along`; the sensors are on its left (n points away from them).
+    f.target = Target::plane(origin + (lo - pad) * along, origin + (hi + pad) * along, FreeSide::Left);
+    f.rms = fit.rms;
+    f.sigma_position = fit.sigma_offset;
+    f.sigma_angle = fit.sigma_angle;
+    keep(std::move(f), support);
+  }
+
+  void add_point(const Hypothesis& h, const std::vector<int>& support) {
+    LocalFeature f;
+    const PointFit fit = fit_point(rays_of(support), h.p, h.radius > 0.0, h.radius);
+    f.target = h.radius > 0.0 ? Target::cylinder(fit.p, fit.radius) : Target::corner(fit.p);
+    f.rms = fit.rms;
+    const Eigen::Matrix2d& c = fit.covariance;  // its larger eigenvalue, in closed form
+    const double larger = 0.5 * (c(0, 0) + c(1, 1)) + std::hypot(0.5 * (c(0, 0) - c(1, 1)), c(0, 1));
+    f.sigma_position = std::sqrt(std::max(0.0, larger));
+    keep(std::move(f), support);
+  }
+
+  void keep(LocalFeature f, const std::vector<int>& support) {
+    for (int k : support) {
+      assigned_[k] = true;
+      f.support.push_back(index_[k]);
+    }
+    std::sort(f.support.begin(), f.support.end());
+    map_.features.push_back(std::move(f));
+  }
+
+  // A plane seen at one specular point still has this length (metres), so it is a valid
+  // segment; alignment only asks a local plane to lie within a global one.
+  static constexpr double kMinPlaneLength = 0.10;
+
+  const LocalMapConfig& config_;
+  const double cos_half_;
+  std::vector<Ray> rays_;
+  std::vector<int> index_;  // ray -> observation
+  std::vector<bool> assigned_;
+  std::vector<Hypothesis> hypotheses_;
+  std::priority_queue<std::pair<int, int>> queue_;  // (votes, hypothesis); ties: later first
+  LocalMap map_;
+};
+
+}  // namespace
+
+FeatureMap LocalMap::feature_map(const std::string& name) const {
+  FeatureMap map;
+  map.name = name;
+  for (std::size_t k = 0; k < features.size(); ++k) {
+    Feature f;
+    f.target = features[k].target;
+    f.id = std::int64_t(k);
+    map.features.push_back(std::move(f));
+  }
+  return map;
+}
+
+LocalMap build_local_map(std::span<const Observation> observations, const LocalMapConfig& config) {
+  config.validate();
+  return Builder(observations, config).run();
+}
+
+}  // namespace echoloc

@@ -1,0 +1,67 @@
+#pragma once
+// Segment (multi-vantage) relocation: where the robot is at the last frame of a trajectory
+// segment, from all the segment's returns carried into that frame by odometry.
+//
+//   local  = build_local_map(observations)      // local_mapping/: fuse returns into features
+//   poses  = align(global map, local)           // relocation/align.h: feature-pair search
+//   result = verify(observations, poses)        // steps 3-5 of Algorithm 1 over every return
+//   if no solution:                              // single-scan fallback:
+//     poses  = relocate(observations of the last frame)    // the interpretation tree
+//     result = verify(observations, poses)
+//
+// The local map turns hundreds of returns into a few dozen features, and aligning features
+// is far cheaper than pairing returns (measured on the 40-frame windows of the corridor
+// drives: see README); the returns themselves then decide between the aligned hypotheses
+// and refine them, so the reported pose, its match count and its ranking mean what they mean
+// for a single scan. A single frame is relocated by the interpretation tree directly.
+#include <span>
+
+#include "local_mapping/config.h"
+#include "maps/feature_map.h"
+#include "relocation/align.h"
+#include "relocation/relocate.h"
+
+namespace echoloc {
+
+struct SegmentConfig {
+  LocalMapConfig local_map;  // beta and max_range are taken from the relocation config
+  AlignConfig align = default_align();
+  // false: segments go straight to the interpretation tree over all returns (slower; the
+  // local map is not used).
+  bool use_local_map = true;
+  // When no aligned hypothesis survives verification, let the interpretation tree over the
+  // last frame's returns propose poses, verified by all the segment's returns.
+  bool fallback_search = true;
+  // An aligned pose's heading is trusted to this much when its returns are matched (radians;
+  // the alignment's angle tolerance).
+  double heading_tolerance = 5.0 * LocalMapConfig::kDeg;
+
+  // Alignment of sonar local maps: point features may be corners or edges (one sonar cannot
+  // tell them apart), three matched features suffice to propose a pose (the returns decide),
+  // and up to 16 hypotheses are verified.
+  static AlignConfig default_align() {
+    AlignConfig a;
+    a.corner_matches_edge = true;
+    a.min_matches = 3;
+    a.max_solutions = 16;
+    a.max_pair_distance = 12.0;
+    return a;
+  }
+};
+
+class SegmentRelocator {
+ public:
+  // Throws ConfigError for invalid configs, InputError for an empty or degenerate map.
+  SegmentRelocator(const FeatureMap& map, const RelocationConfig& config, const SegmentConfig& segment = {});
+
+  RelocationResult relocate(std::span<const Observation> observations) const;
+  const Relocator& relocator() const { return relocator_; }
+  const SegmentConfig& config() const { return segment_; }
+
+ private:
+  Relocator relocator_;
+  SegmentConfig segment_;
+  Aligner aligner_;
+};
+
+}  // namespace echoloc

@@ -1,0 +1,36 @@
+# The fuzz targets: the map, log and CARMEN readers, and the relocator fed a fuzzed scan
+# against a shipped map. With ECHOLOC_BUILD_FUZZERS (clang only; the top-level CMakeLists.txt
+# instruments every library) they are libFuzzer executables, run by scripts/fuzz.sh; otherwise
+# each is linked with replay_main.cc and replays its seeds and regression inputs as a ctest test.
+set(fuzz_data ${PROJECT_SOURCE_DIR}/tests/data)
+file(GLOB bad_maps CONFIGURE_DEPENDS ${fuzz_data}/bad/map-*)
+file(GLOB bad_logs CONFIGURE_DEPENDS ${fuzz_data}/bad/log-*)
+file(GLOB shipped_maps CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/maps/environments/*.json)
+file(GLOB shipped_scans CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/datasets/*-scans.json)
+# Seeds of each target besides its own folder tests/data/fuzz/<target>/ (scripts/fuzz.sh too).
+set(seeds_map_reader ${fuzz_data}/good-map.json ${bad_maps} ${shipped_maps})
+set(seeds_log_reader ${fuzz_data}/good-log.json ${bad_logs} ${shipped_scans})
+set(seeds_carmen_reader ${fuzz_data}/carmen)
+set(seeds_relocate_scan "")
+
+foreach(name map_reader log_reader carmen_reader relocate_scan)
+  if(ECHOLOC_BUILD_FUZZERS)
+    set(target fuzz_${name})
+    add_executable(${target} ${name}_fuzz.cc)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    set(target fuzz_replay_${name})
+    add_executable(${target} ${name}_fuzz.cc replay_main.cc)
+    set(own "")
+    if(EXISTS ${fuzz_data}/fuzz/${name})
+      set(own ${fuzz_data}/fuzz/${name})
+    endif()
+    add_test(NAME ${target} COMMAND ${target} ${own} ${seeds_${name}})
+    set_tests_properties(${target} PROPERTIES LABELS fuzz)
+  endif()
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${target} PRIVATE echoloc_pipeline)
+  target_compile_definitions(${target} PRIVATE ECHOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  echoloc_warnings(${target})
+endforeach()
