@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "data/laser_points.h"
 #include "data/simulator.h"
 #include "geometry/errors.h"
 #include "geometry/sonar_model.h"
@@ -118,25 +119,6 @@ void PseudoSonarConfig::validate() const {
   require(range_sigma >= 0.0 && range_sigma_per_metre >= 0.0, "range noise must be >= 0");
 }
 
-ScanPoints laser_points(const LaserScan& scan, const PseudoSonarConfig& c) {
-  ScanPoints out;
-  out.origins.push_back(Eigen::Vector2d::Zero());
-  const double limit = std::min(scan.max_range, c.laser_max_range);
-  bool gap = false;
-  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const double r = scan.ranges[i];
-    if (!(r > 0.0 && r < limit)) {
-      gap = true;
-      continue;
-    }
-    const double a = scan.start_angle + double(i) * scan.angular_resolution;
-    out.points.emplace_back(r * std::cos(a), r * std::sin(a));
-    out.after_gap.push_back(gap);
-    gap = false;
-  }
-  return out;
-}
-
 std::vector<PseudoEcho> pseudo_echoes(const ScanPoints& laser, std::span<const Pose2> sensors,
                                       const PseudoSonarConfig& c, std::mt19937_64& rng) {
   c.validate();
@@ -194,7 +176,7 @@ SonarLog pseudo_sonar_log(const CarmenLog& carmen, std::span<const Pose2> ring, 
     frame.t = scans[k]->t;
     frame.odom = odom[k];
     frame.truth = truth[k];
-    for (const PseudoEcho& e : pseudo_echoes(laser_points(*scans[k], c), log.sensors, c, rng)) {
+    for (const PseudoEcho& e : pseudo_echoes(laser_points(*scans[k], Pose2{}, 0.0, c.laser_max_range), log.sensors, c, rng)) {
       frame.ranges.push_back(e.range);
       if (counts) ++counts->by_kind[static_cast<std::size_t>(e.kind)];
     }

@@ -81,11 +81,9 @@ struct PseudoEcho {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // reflection point, robot frame
 };
 
-// The laser scan as points in the robot frame (beams without a return become gaps).
-ScanPoints laser_points(const LaserScan& scan, const PseudoSonarConfig& config);
-
-// The echo of each sensor (robot-frame poses) for one laser scan in the robot frame. Draws
-// exactly sensors.size() numbers from rng.
+// The echo of each sensor (robot-frame poses) for one laser scan in the robot frame
+// (data/laser_points.h with the identity pose, up to laser_max_range). Draws exactly
+// sensors.size() numbers from rng.
 std::vector<PseudoEcho> pseudo_echoes(const ScanPoints& laser, std::span<const Pose2> sensors,
                                       const PseudoSonarConfig& config, std::mt19937_64& rng);
 

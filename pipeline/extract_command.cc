@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "data/carmen.h"
+#include "data/laser_points.h"
 #include "data/sonar_log.h"
 #include "maps/extract.h"
 #include "pipeline/command.h"
@@ -22,30 +23,11 @@ struct Selection {
   bool takes(std::size_t k) const { return k >= std::size_t(offset) && (k - offset) % every == 0; }
 };
 
-// Each laser scan: its points in the map frame, seen from the laser; beams without a return
-// in (min_range, max_range) are gaps.
+// Each laser scan: its points in the map frame, seen from the laser (data/laser_points.h).
 std::vector<ScanPoints> carmen_scans(const CarmenLog& log, double min_range, double max_range, Selection sel) {
   std::vector<ScanPoints> out;
-  for (std::size_t k = 0; k < log.scans.size(); ++k) {
-    if (!sel.takes(k)) continue;
-    const LaserScan& scan = log.scans[k];
-    ScanPoints s;
-    s.origins.push_back(scan.pose.translation());
-    const double limit = std::min(max_range, scan.max_range);
-    bool gap = false;
-    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-      const double r = scan.ranges[i];
-      if (!(r > min_range && r < limit)) {
-        gap = true;
-        continue;
-      }
-      const double a = scan.start_angle + double(i) * scan.angular_resolution;
-      s.points.push_back(scan.pose.transform({r * std::cos(a), r * std::sin(a)}));
-      s.after_gap.push_back(gap);
-      gap = false;
-    }
-    out.push_back(std::move(s));
-  }
+  for (std::size_t k = 0; k < log.scans.size(); ++k)
+    if (sel.takes(k)) out.push_back(laser_points(log.scans[k], log.scans[k].pose, min_range, max_range));
   return out;
 }
 

@@ -29,8 +29,9 @@ po::options_description RelocationOptions::describe() {
       ("unique-features", po::bool_switch(&c_.unique_features), "each feature explains at most one return")
       ("max-solutions", po::value(&c_.max_solutions)->default_value(c_.max_solutions), "return at most this many solutions (0: all)")
       ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
+      ("threads", po::value(&c_.threads)->default_value(c_.threads), "threads (0: all cores); the result is the same for any count")
       ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
-      ("no-fallback", po::bool_switch(&no_fallback_), "segments: do not fall back to the search when the local map gives no solution");
+      ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the last frame's search proposes poses only when the local map proposes none");
   return d;
 }
 
@@ -56,7 +57,7 @@ SegmentConfig RelocationOptions::segment() const {
   if (segment_method_ != "local-map" && segment_method_ != "search")
     throw ConfigError("--segment-method must be local-map or search, not '" + segment_method_ + "'");
   s.use_local_map = segment_method_ == "local-map";
-  s.fallback_search = !no_fallback_;
+  s.scan_hypotheses = !no_scan_hypotheses_;
   return s;
 }
 

@@ -25,7 +25,7 @@ class RelocationOptions {
   double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, bearing_sigma_deg_ = 14.43, angle_sigma_deg_ = 1.0;
   std::string loss_ = "huber";
   std::string segment_method_ = "local-map";
-  bool no_fallback_ = false;
+  bool no_scan_hypotheses_ = false;
 };
 
 struct FrameRange {

@@ -22,6 +22,12 @@ std::string tick_text(double v) {
   return buf;
 }
 
+std::string percent_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
 void axis_line(pugi::xml_node g, double x1, double y1, double x2, double y2, const char* stroke) {
   add(g, "line", {{"x1", num(x1)}, {"y1", num(y1)}, {"x2", num(x2)}, {"y2", num(y2)}, {"stroke", stroke}});
 }
@@ -131,7 +137,7 @@ pugi::xml_node cdf_plot(pugi::xml_node parent, const std::vector<double>& values
   const double within = n > 0 ? std::upper_bound(v.begin(), v.end(), threshold) - v.begin() : 0;
   add(root, "line", {{"x1", num(x_of(threshold))}, {"y1", num(top)}, {"x2", num(x_of(threshold))}, {"y2", num(top + h)},
                      {"stroke", "#d62728"}, {"stroke-dasharray", "4 3"}});
-  add_text(root, "text", "threshold " + tick_text(threshold) + ": " + num(n > 0 ? 100.0 * within / n : 0.0) + " % within",
+  add_text(root, "text", "threshold " + tick_text(threshold) + ": " + percent_text(n > 0 ? 100.0 * within / n : 0.0) + " % within",
            {{"x", num(x_of(threshold) + 4)}, {"y", num(top + 12)}, {"fill", "#d62728"}});
   return root;
 }

@@ -109,7 +109,15 @@ void features(pugi::xml_node parent, const FeatureMap& map, const Pose2& at, con
   pugi::xml_node corners = add(g, "g", {{"fill", local ? colour::local : colour::corner}});
   pugi::xml_node edges = add(g, "g", {{"fill", local ? colour::local : colour::edge}});
   pugi::xml_node groups[4] = {planes, corners, edges, cylinders};  // by TargetType
-  for (const Feature& f : map.features) feature(groups[static_cast<int>(f.target.type)], f.target, at, c);
+  // Features wholly outside the view are left out (a --view of a large map stays small).
+  const Eigen::AlignedBox2d view(c.view.min() - P(1, 1), c.view.max() + P(1, 1));
+  for (const Feature& f : map.features) {
+    const Target& t = f.target;
+    Eigen::AlignedBox2d box(at.transform(t.a));
+    box.extend(at.transform(t.type == TargetType::Plane ? t.b : t.a));
+    if (view.intersects(Eigen::AlignedBox2d(box.min() - P(t.radius, t.radius), box.max() + P(t.radius, t.radius))))
+      feature(groups[static_cast<int>(t.type)], t, at, c);
+  }
 }
 
 // Every return as the arc of its cone (beta) at its range; matched returns highlighted, each
@@ -121,7 +129,10 @@ void returns(pugi::xml_node parent, const RenderInput& in, const Pose2& robot_po
     for (const Match& m : solution->assignment)
       if (m.observation >= 0 && m.observation < static_cast<int>(target.size())) target[m.observation] = m.target;
   const double width = c.px(0.02, 0.75, 2.0);
+  // A segment has hundreds of returns: fade them so the map and the local map still show.
+  const double n = static_cast<double>(in.observations.size());
   pugi::xml_node g = add(parent, "g", {{"class", "returns"}, {"fill", "none"}});
+  if (n > 60) g.append_attribute("opacity").set_value(num(std::max(0.15, std::sqrt(60 / n))).c_str());
   pugi::xml_node links = add(g, "g", {{"stroke", colour::matched}, {"stroke-width", num(0.6 * width)}, {"stroke-dasharray", "3 2"}});
   pugi::xml_node unmatched = add(g, "g", {{"stroke", colour::ret}, {"stroke-width", num(width)}});
   pugi::xml_node hits = add(g, "g", {{"stroke", colour::matched}, {"stroke-width", num(1.6 * width)}});
@@ -179,7 +190,7 @@ double legend(pugi::xml_node parent, const RenderInput& in, const Canvas& c, dou
   double x = kMargin, y = y0 + kRow / 2;
   const double right = width - kMargin - bar_px - 16;
   for (const Item& it : items) {
-    const double w = 30 + 6.5 * std::string(it.label).size();
+    const double w = 34 + 7.0 * std::string(it.label).size();
     if (x + w > right && x > kMargin) {
       x = kMargin;
       y += kRow;
@@ -275,11 +286,11 @@ pugi::xml_node render_svg(pugi::xml_node parent, const RenderInput& in, const Re
   // which must be unique when several pictures share one HTML page.
   pugi::xml_node area = add(root, "svg", {{"x", "0"}, {"y", num(title)}, {"width", num(config.width)}, {"height", num(map_height)}});
   features(area, *in.map, Pose2{}, c, "map", false);
-  if (in.local_map) features(area, *in.local_map, in.local_pose, c, "local", true);
   const std::optional<Pose2> at = returns_pose(in, config);
   const bool at_solution = at && in.result && config.returns_at >= 1 && config.returns_at <= static_cast<int>(in.result->solutions.size());
   if (at && !in.observations.empty())
     returns(area, in, *at, at_solution ? &in.result->solutions[config.returns_at - 1] : nullptr, config, c);
+  if (in.local_map) features(area, *in.local_map, in.local_pose, c, "local", true);
 
   const double r = std::max(5.0, config.robot_radius * c.scale);
   if (in.truth) robot(area, c(in.truth->translation()), in.truth->theta, r, "truth", colour::truth, "truth", true);

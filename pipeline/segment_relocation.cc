@@ -1,6 +1,7 @@
 #include "pipeline/segment_relocation.h"
 
 #include <algorithm>
+#include <thread>
 
 #include "local_mapping/local_map.h"
 
@@ -34,35 +35,45 @@ SegmentRelocator::SegmentRelocator(const FeatureMap& map, const RelocationConfig
 
 RelocationResult SegmentRelocator::relocate(std::span<const Observation> observations) const {
   if (!segment_.use_local_map || one_frame(observations)) return relocator_.relocate(observations);
-  RelocationResult result;
-  const LocalMap local = build_local_map(observations, segment_.local_map);
-  if (local.features.size() >= 2) {
-    const RelocationResult aligned = aligner_.align(local.feature_map());
-    std::vector<Pose2> poses;
-    for (const Solution& s : aligned.solutions) poses.push_back(s.pose);
-    result = relocator_.verify(observations, poses, segment_.heading_tolerance);
-    add(result.stats, aligned.stats);
-    result.complete = result.complete && aligned.complete;
-  }
-  if (result.solutions.empty() && segment_.fallback_search) {
-    // Single-scan fallback: the search over the last frame's returns proposes the poses, and
-    // every return of the segment verifies them.
+  // Hypotheses from the interpretation tree over the last frame's returns (a single scan),
+  // on a second thread when there is one, while the local map is built and aligned.
+  RelocationResult scan;
+  const auto search_last_scan = [&] {
     const int last_frame = std::max_element(observations.begin(), observations.end(), [](const auto& a, const auto& b) {
                              return a.frame < b.frame;
                            })->frame;
     std::vector<Observation> last;
     for (const Observation& o : observations)
       if (o.frame == last_frame) last.push_back(o);
-    const RelocationResult scan = relocator_.relocate(last);
-    std::vector<Pose2> poses;
-    for (const Solution& s : scan.solutions) poses.push_back(s.pose);
-    const SearchStats before = result.stats;
-    result = relocator_.verify(observations, poses, segment_.heading_tolerance);
-    if (result.solutions.empty()) result.solutions = scan.solutions;
-    result.complete = scan.complete;
-    add(result.stats, before);
-    add(result.stats, scan.stats);
+    scan = relocator_.relocate(last);
+  };
+  std::jthread scan_thread;
+  const bool two_threads = relocator_.config().threads != 1 && std::thread::hardware_concurrency() > 1;
+  if (segment_.scan_hypotheses && two_threads) scan_thread = std::jthread(search_last_scan);
+  // Hypotheses from the local map aligned with the global one.
+  std::vector<Pose2> poses;
+  SearchStats stats;
+  bool complete = true;
+  const LocalMap local = build_local_map(observations, segment_.local_map);
+  if (local.features.size() >= 2) {
+    const RelocationResult aligned = aligner_.align(local.feature_map());
+    for (const Solution& s : aligned.solutions) poses.push_back(s.pose);
+    add(stats, aligned.stats);
+    complete = aligned.complete;
   }
+  if (scan_thread.joinable()) {
+    scan_thread.join();
+  } else if (segment_.scan_hypotheses || poses.empty()) {
+    search_last_scan();
+  }
+  for (const Solution& s : scan.solutions) poses.push_back(s.pose);
+  add(stats, scan.stats);
+  complete = complete && scan.complete;
+  // Every return of the segment decides between them.
+  RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
+  if (result.solutions.empty()) result.solutions = scan.solutions;
+  add(result.stats, stats);
+  result.complete = result.complete && complete;
   return result;
 }
 

@@ -2,18 +2,18 @@
 // Segment (multi-vantage) relocation: where the robot is at the last frame of a trajectory
 // segment, from all the segment's returns carried into that frame by odometry.
 //
-//   local  = build_local_map(observations)      // local_mapping/: fuse returns into features
-//   poses  = align(global map, local)           // relocation/align.h: feature-pair search
-//   result = verify(observations, poses)        // steps 3-5 of Algorithm 1 over every return
-//   if no solution:                              // single-scan fallback:
-//     poses  = relocate(observations of the last frame)    // the interpretation tree
-//     result = verify(observations, poses)
+//   local   = build_local_map(observations)          // local_mapping/: fuse returns into features
+//   poses   = align(global map, local)               // relocation/align.h: feature-pair search
+//   poses  += relocate(observations of the last frame)   // the interpretation tree, one scan
+//   result  = verify(observations, poses)            // steps 3-5 of Algorithm 1 over every return
 //
 // The local map turns hundreds of returns into a few dozen features, and aligning features
-// is far cheaper than pairing returns (measured on the 40-frame windows of the corridor
-// drives: see README); the returns themselves then decide between the aligned hypotheses
-// and refine them, so the reported pose, its match count and its ranking mean what they mean
-// for a single scan. A single frame is relocated by the interpretation tree directly.
+// is far cheaper than pairing returns; a single scan's search adds the hypotheses a poor local
+// map misses (open spaces, few walls in range). The returns of the whole segment then decide
+// between the hypotheses and refine them, so the reported pose, its match count and its
+// ranking mean what they mean for a single scan. Searching all returns directly (the
+// interpretation tree over the segment, use_local_map = false) is exact but 10-100x slower
+// on 40-frame windows (measured: README). A single frame is relocated by the search directly.
 #include <span>
 
 #include "local_mapping/config.h"
@@ -29,9 +29,10 @@ struct SegmentConfig {
   // false: segments go straight to the interpretation tree over all returns (slower; the
   // local map is not used).
   bool use_local_map = true;
-  // When no aligned hypothesis survives verification, let the interpretation tree over the
-  // last frame's returns propose poses, verified by all the segment's returns.
-  bool fallback_search = true;
+  // The interpretation tree over the last frame's returns (a single scan) also proposes
+  // poses, verified with the aligned ones by all the segment's returns. false: only when the
+  // local map proposes none (a single-scan fallback).
+  bool scan_hypotheses = true;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;

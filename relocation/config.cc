@@ -35,6 +35,7 @@ void RelocationConfig::validate() const {
   require(refine_rounds >= 1 && refine_rounds <= 100, "refine_rounds", "between 1 and 100");
   require(max_solutions >= 0, "max_solutions", "zero (all) or more");
   require(finite(deadline_ms) && deadline_ms >= 0.0, "deadline_ms", "zero (none) or more milliseconds");
+  require(threads >= 0 && threads <= 1024, "threads", "zero (all cores) to 1024");
 }
 
 }  // namespace echoloc

@@ -51,8 +51,10 @@ double beam_likelihood(std::optional<double> z, std::optional<double> expected, 
     return m.z_max + m.z_hit * hit_beyond;
   }
   double p = m.z_rand / span;
-  const double far = expected ? *expected : m.max_range;  // short readings lie before z*
-  if (*z <= far) p += m.z_short * m.lambda_short * std::exp(-m.lambda_short * *z) / (1.0 - std::exp(-m.lambda_short * far));
+  // Short readings lie between min_range and z*, exponentially fewer with range.
+  const double far = (expected ? *expected : m.max_range) - m.min_range, near = *z - m.min_range;
+  if (near <= far && far > 0.0)
+    p += m.z_short * m.lambda_short * std::exp(-m.lambda_short * near) / (1.0 - std::exp(-m.lambda_short * far));
   if (expected) {
     const double d = (*z - *expected) / sigma;
     if (std::abs(d) < 10.0) p += m.z_hit * std::exp(-0.5 * d * d) / (sigma * std::sqrt(2.0 * std::numbers::pi));  // else < 1e-22

@@ -54,7 +54,8 @@ struct BeamModel {
   double min_range = 0.0, max_range = 10.0;
 };
 
-// p(z | z*): a density (per metre) for a range z, a probability for no echo (z empty). An
+// p(z | z*): a density (per metre) for a range z, a probability for no echo (z empty). The
+// short component is an exponential truncated to [min_range, z*] (Eq. 6.7 from min_range). An
 // expected z* that is empty (nothing within the cone and range) puts the hit mass on "no echo";
 // a Gaussian hit beyond max_range is heard as no echo as well, so the density over
 // [min_range, max_range] plus the no-echo probability is 1 (up to the Gaussian's tail below

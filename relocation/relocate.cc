@@ -1,10 +1,12 @@
 #include "relocation/relocate.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
 #include <cmath>
+#include <thread>
 #include <unordered_set>
 
 #include "relocation/cluster.h"
@@ -45,6 +47,23 @@ std::vector<std::vector<Echo>> by_frame(const std::vector<Echo>& echoes, std::sp
   std::vector<std::vector<Echo>> out;
   for (auto& [frame, group] : groups) out.push_back(spread(std::move(group)));
   return out;
+}
+
+// `threads` resolved: 0 means every core.
+int thread_count(int threads) {
+  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+// f(0) .. f(n - 1) over up to `threads` threads (inline for one), each index taken once.
+template <typename F>
+void parallel_for(std::size_t n, int threads, F&& f) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < n;) f(k);
+  };
+  std::vector<std::jthread> pool;
+  for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t) pool.emplace_back(work);
+  work();
 }
 
 std::uint64_t assignment_key(std::vector<Match> matches) {
@@ -157,12 +176,25 @@ struct Relocator::Search {
 
 RelocationResult Relocator::verify(std::span<const Observation> observations, std::span<const Pose2> poses,
                                    double heading_tolerance) const {
-  Search search(*this, observations);
-  for (const Pose2& pose : poses) {
-    ++search.result.stats.trial_poses;
-    search.match_and_refine(pose, HeadingInterval{-heading_tolerance, heading_tolerance}, {});
+  // Each pose is matched and refined on its own (its own refinement cache, N at its initial
+  // value), so the poses split over threads; their solutions then enter one solution set in
+  // pose order. The result is the same for any thread count.
+  const Search shared(*this, observations);
+  std::vector<std::vector<Solution>> found(poses.size());
+  std::vector<SearchStats> stats(poses.size());
+  parallel_for(poses.size(), thread_count(config_.threads), [&](std::size_t k) {
+    Search search(shared);
+    search.match_and_refine(poses[k], HeadingInterval{-heading_tolerance, heading_tolerance}, {});
+    found[k] = search.solutions.take();
+    stats[k] = search.result.stats;
+  });
+  Search merged(shared);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    for (Solution& s : found[k]) merged.solutions.add(std::move(s));
+    merged.result.stats.refined += stats[k].refined;
   }
-  return search.finish();
+  merged.result.stats.trial_poses += static_cast<long long>(poses.size());
+  return merged.finish();
 }
 
 RelocationResult Relocator::relocate(std::span<const Observation> observations) const {

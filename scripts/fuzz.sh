@@ -2,15 +2,15 @@
 # Fuzzing (tests/fuzz): builds the libFuzzer targets with clang into build-fuzz/ and runs each
 # for SECONDS (default 60) from a fresh corpus of its seeds: tests/data/fuzz/<target>/ (seeds
 # and regression inputs) plus the inputs tests/fuzz/CMakeLists.txt lists (good and bad files,
-# shipped maps and logs, CARMEN samples). Prints the executions of each target; fails if any
-# finds a crash, a hang (> 30 s on one input) or a sanitizer report, keeping the input in
-# build-fuzz/findings/ (add it to tests/data/fuzz/<target>/ once fixed).
+# shipped maps and logs, CARMEN samples, bad results). Prints the executions of each target;
+# fails if any finds a crash, a hang (> 30 s on one input) or a sanitizer report, keeping the
+# input in build-fuzz/findings/ (add it to tests/data/fuzz/<target>/ once fixed).
 #   bash scripts/fuzz.sh [seconds per target]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 build=build-fuzz
-names=(map_reader log_reader carmen_reader relocate_scan)
+names=(map_reader log_reader carmen_reader result_reader relocate_scan)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
       -DECHOLOC_BUILD_FUZZERS=ON -DECHOLOC_BUILD_TESTS=OFF -DECHOLOC_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$build" -j"$(nproc)" --target "${names[@]/#/fuzz_}"
@@ -22,6 +22,7 @@ seeds() {  # the seed files of target $1
     map_reader) ls tests/data/good-map.json tests/data/bad/map-* maps/environments/*.json ;;
     log_reader) ls tests/data/good-log.json tests/data/bad/log-* data/datasets/*-scans.json ;;
     carmen_reader) ls tests/data/carmen/*.log* ;;
+    result_reader) ls tests/data/bad/result-* ;;
   esac
 }
 

@@ -41,14 +41,15 @@ void Adversarial_Construct(benchmark::State& state, const std::string& name) {
   state.counters["peak_rss_mb"] = max_rss_mb();
 }
 
-// Relocates one scan (`scan`: "simulated", a B21 scan at a random pose, or "equal", 48
-// returns of `range`) against `name`'s map: the largest overshoot of the deadline per call,
+// Relocates one scan (`scan`: "random", 24 B21 returns drawn in 0.5..8 m; "simulated", a B21
+// scan at a random pose; "equal", 48 returns of `range`) against `name`'s map: the largest overshoot of the deadline per call,
 // and the share of calls cut short.
 void Adversarial_Deadline(benchmark::State& state, const std::string& name, const std::string& scan, double range) {
   const FeatureMap map = adversarial_map(name);
   const Relocator relocator(make_scene(map), bounded());
-  const std::vector<Observation> obs = scan == "simulated" ? testing::simulated_scan(map, ring_b21(), 1)
-                                                           : testing::equal_ranges(uniform_ring(48, 0.3), range);
+  const std::vector<Observation> obs = scan == "random"      ? testing::random_ranges(ring_b21(), 0.5, 8.0, 1)
+                                       : scan == "simulated" ? testing::simulated_scan(map, ring_b21(), 1)
+                                                             : testing::equal_ranges(uniform_ring(48, 0.3), range);
   double worst = -kDeadlineMs;
   int incomplete = 0, calls = 0;
   for (auto _ : state) {
@@ -67,7 +68,7 @@ void Adversarial_Deadline(benchmark::State& state, const std::string& name, cons
 
 BENCHMARK_CAPTURE(Adversarial_Construct, random_walls, std::string("random_walls"))->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(Adversarial_Construct, parallel_walls, std::string("parallel_walls"))->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(Adversarial_Deadline, random_walls_b21_simulated, std::string("random_walls"), std::string("simulated"), 0.0)
+BENCHMARK_CAPTURE(Adversarial_Deadline, random_walls_b21_random, std::string("random_walls"), std::string("random"), 0.0)
     ->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(Adversarial_Deadline, random_walls_48_equal, std::string("random_walls"), std::string("equal"), 2.0)
     ->Unit(benchmark::kMillisecond)->Iterations(5);

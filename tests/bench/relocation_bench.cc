@@ -1,51 +1,52 @@
-// Single-scan relocation speed (targets: median <= 10 ms in a 10 m room with pillars, <= 50 ms
-// in a 60 m corridor of ~200 features, 24-sonar B21 ring, on a 2-core machine), and on every
-// shipped environment. Each iteration relocates the next of 30 simulated scans; counters report
-// the median and p95 per scan and the map's feature count.
+// Single-scan relocation speed (issue 7 targets, median per scan with a 24-sonar B21 ring on the
+// 2-core machine: <= 10 ms in a 10 m room with pillars, <= 50 ms in a 60 m corridor of ~200
+// features, <= 200 ms in a 240 m corridor of ~800), on every shipped environment, and what a
+// map's index costs to build and to hold. Each iteration relocates the next of 30 scans simulated
+// at seeded free poses (the ideal sonar: README's table; realistic scans are in segment_bench).
+// Counters: median_ms and p95_ms per scan, features, build_ms and index_MiB (the Relocator's
+// construction), peak_MiB (the most heap a relocation needed above what was live before it).
 //
-//   build/bin/echoloc_bench --benchmark_min_time=3
+//   build/bin/echoloc_bench --benchmark_filter=SingleScan
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <chrono>
 #include <random>
 
+#include "bench_support.h"
 #include "data/rings.h"
-#include "data/simulator.h"
-#include "relocation/relocate.h"
 #include "maps/environments.h"
 #include "maps/free_space.h"
+#include "relocation/relocate.h"
 #include "support/scenes.h"
 
 namespace echoloc {
 namespace {
 
-// Draws 30 free poses in `map` and simulates a B21 scan at each.
-template <class DrawPose>
-void relocate_scans(benchmark::State& state, const FeatureMap& map, DrawPose draw) {
-  const Scene s = make_scene(map);
-  const Relocator relocator(s, RelocationConfig{});
-  const std::vector<Pose2> ring = ring_b21();
+using DrawPose = std::function<Pose2(std::mt19937_64&)>;
+
+void relocate_scans(benchmark::State& state, const FeatureMap& map, const DrawPose& draw) {
+  const Scene scene = make_scene(map);
+  const std::size_t before = bench::heap_bytes();
+  const auto built = bench::Timings::Clock::now();
+  const Relocator relocator(scene, RelocationConfig{});
+  const double build_ms = std::chrono::duration<double, std::milli>(bench::Timings::Clock::now() - built).count();
+  const double index_mib = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(2024);
-  std::vector<std::vector<Observation>> scans;
-  for (int k = 0; k < 30; ++k) {
-    const auto ranges = simulate_scan(s, ring, draw(rng), SimulatorConfig{}, rng);
-    std::vector<Observation> obs;
-    for (std::size_t i = 0; i < ring.size(); ++i)
-      if (ranges[i]) obs.push_back({ring[i], *ranges[i], 0, static_cast<int>(i), 0.0});
-    scans.push_back(std::move(obs));
-  }
-  std::vector<double> ms;
-  std::size_t next = 0;
+  const auto scans = bench::simulate_scans(scene, ring_b21(), draw, 30, rng);
+  bench::Timings timings;
+  std::size_t next = 0, peak = 0;
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t live = bench::heap_bytes();
+    bench::reset_heap_peak();
+    const auto t0 = bench::Timings::Clock::now();
     benchmark::DoNotOptimize(relocator.relocate(scans[next++ % scans.size()]));
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    timings.add(t0);
+    peak = std::max(peak, bench::heap_peak() - live);
   }
-  std::sort(ms.begin(), ms.end());
-  state.counters["median_ms"] = ms[ms.size() / 2];
-  state.counters["p95_ms"] = ms[std::min(ms.size() - 1, ms.size() * 95 / 100)];
+  timings.report(state);
   state.counters["features"] = static_cast<double>(map.features.size());
+  state.counters["build_ms"] = build_ms;
+  state.counters["index_MiB"] = index_mib;
+  state.counters["peak_MiB"] = peak / bench::kMiB;
 }
 
 void scene_scans(benchmark::State& state, const testing::TestScene& scene) {
@@ -59,9 +60,11 @@ void environment_scans(benchmark::State& state, const std::string& name) {
 
 void BM_SingleScan_Gallery10m(benchmark::State& state) { scene_scans(state, testing::gallery()); }
 void BM_SingleScan_Corridor60m(benchmark::State& state) { scene_scans(state, testing::corridor(60.0)); }
+void BM_SingleScan_Corridor240m(benchmark::State& state) { scene_scans(state, testing::corridor(240.0)); }
 
 BENCHMARK(BM_SingleScan_Gallery10m)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_SingleScan_Corridor60m)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SingleScan_Corridor240m)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 // The shipped environments (maps/environments/).
 BENCHMARK_CAPTURE(environment_scans, box, std::string("box"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(environment_scans, museum, std::string("museum"))->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -1,4 +1,4 @@
-# The fuzz targets: the map, log and CARMEN readers, and the relocator fed a fuzzed scan
+# The fuzz targets: the map, log, CARMEN and result readers, and the relocator fed a fuzzed scan
 # against a shipped map. With ECHOLOC_BUILD_FUZZERS (clang only; the top-level CMakeLists.txt
 # instruments every library) they are libFuzzer executables, run by scripts/fuzz.sh; otherwise
 # each is linked with replay_main.cc and replays its seeds and regression inputs as a ctest test.
@@ -11,9 +11,11 @@ file(GLOB shipped_scans CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/datasets/*-
 set(seeds_map_reader ${fuzz_data}/good-map.json ${bad_maps} ${shipped_maps})
 set(seeds_log_reader ${fuzz_data}/good-log.json ${bad_logs} ${shipped_scans})
 set(seeds_carmen_reader ${fuzz_data}/carmen)
+file(GLOB bad_results CONFIGURE_DEPENDS ${fuzz_data}/bad/result-*)
+set(seeds_result_reader ${bad_results})
 set(seeds_relocate_scan "")
 
-foreach(name map_reader log_reader carmen_reader relocate_scan)
+foreach(name map_reader log_reader carmen_reader result_reader relocate_scan)
   if(ECHOLOC_BUILD_FUZZERS)
     set(target fuzz_${name})
     add_executable(${target} ${name}_fuzz.cc)

@@ -213,14 +213,18 @@ std::string test_name(const std::string& s) {
 
 class CliBadFixture : public ::testing::TestWithParam<BadFixture> {};
 
-TEST_P(CliBadFixture, RelocateRejectsWithOneLine) {
+// Maps and logs through relocate, results through render (which reads a result back).
+TEST_P(CliBadFixture, RejectsWithOneLine) {
   const BadFixture& f = GetParam();
   const std::string path = kBad + "/" + f.file;
   ASSERT_TRUE(fs::exists(path)) << path;
-  const bool is_map = f.file.rfind("map-", 0) == 0;
-  ASSERT_TRUE(is_map || f.file.rfind("log-", 0) == 0) << f.file;
-  const Outcome r = run_echoloc({"relocate", "--map", is_map ? path : kGoodMap, "--log", is_map ? kGoodLog : path,
-                             "--frame", "0"});
+  const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
+  ASSERT_TRUE(is_map || is_result || f.file.rfind("log-", 0) == 0) << f.file;
+  const Outcome r = run_echoloc(
+      is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
+                                           (scratch() / "bad result.svg").string()}
+                : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
+                                           is_map ? kGoodLog : path, "--frame", "0"});
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (pipeline/cli.h)\n" << r;
   const std::string prefix = path + ": " + (f.where == "-" ? "" : f.where + ": ");

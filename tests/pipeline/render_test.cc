@@ -259,7 +259,7 @@ TEST(RenderCommand, DrawsAResultReadBack) {
 TEST(RenderCommand, RelocatesWhenGivenNoResult) {
   Cli cli;
   ASSERT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--frames", "0:2",
-                     "--min-matches", "1", "--local-map", "--out", "-"}),
+                     "--min-matches", "2", "--local-map", "--out", "-"}),
             0)
       << cli.err;
   Parsed p;

@@ -72,7 +72,7 @@ TEST(ResultRead, AlignmentResultsNeedNoFrames) {
 }
 
 TEST(ResultRead, RejectsMalformedResults) {
-  expect_rejected(R"({"solutions": [)", "-", "not JSON: syntax error");
+  expect_rejected(R"({"solutions": [)", "solution 0", "not JSON: syntax error");
   expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0}, {"x": 1,]})", "solution 1", "not JSON: syntax error");
   expect_rejected(R"([{"x": 1}])", "-", "top level must be a JSON object");
   expect_rejected(R"({"first": 0, "last": 0})", "-", "\"solutions\" is missing");

@@ -6,8 +6,11 @@
 // constructor are outside the deadline; tests/bench/adversarial_bench.cc measures them.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -50,14 +53,24 @@ long max_rss_kb() {
   return u.ru_maxrss;
 }
 
+long rss_kb() {
+  long pages = 0, resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return resident * (::sysconf(_SC_PAGESIZE) / 1024);
+}
+
 // relocate() returns within the deadline plus the margin; an incomplete result means the
 // deadline passed; solutions are well-formed; the search's memory stays bounded.
 void expect_bounded(const Relocator& r, const std::vector<Observation>& obs) {
-  const long rss_before = max_rss_kb();
+  // The peak over the memory in use before: the search's own peak if it sets a new high.
+  const long rss_before = rss_kb();
   const auto started = std::chrono::steady_clock::now();
   const RelocationResult result = r.relocate(obs);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-  const double grown_mb = (max_rss_kb() - rss_before) / 1024.0;
+  const double grown_mb = std::max(0L, max_rss_kb() - rss_before) / 1024.0;
   ::testing::Test::RecordProperty("elapsed_ms", std::to_string(ms));
   ::testing::Test::RecordProperty("complete", result.complete ? "true" : "false");
   std::printf("[ measured ] %zu returns: %.1f ms (deadline %.0f ms), complete %s, %zu solutions, peak RSS +%.1f MB\n",
@@ -76,8 +89,8 @@ void expect_bounded(const Relocator& r, const std::vector<Observation>& obs) {
 
 const std::vector<Pose2> kRing48 = uniform_ring(48, 0.3);
 
-TEST(Deadline, FiveThousandWallsSimulatedScan) {
-  expect_bounded(relocator("random walls"), testing::simulated_scan(testing::random_walls(5000), ring_b21(), 1));
+TEST(Deadline, FiveThousandWallsRandomRanges) {
+  expect_bounded(relocator("random walls"), testing::random_ranges(ring_b21(), 0.5, 8.0, 1));
 }
 
 TEST(Deadline, FiveThousandWalls48SonarsEveryRangeEqual) {

@@ -137,8 +137,12 @@ TEST(MclMap, ExpectedRangeIsTheFirstEchoOfTheSameModel) {
     const std::optional<Prediction> echo = first_echo(table.scene(), sensor, model);
     const std::optional<double> expected = table.expected_range(sensor);
     ASSERT_EQ(echo.has_value(), expected.has_value()) << centre.transpose() << " " << heading;
-    if (echo) EXPECT_NEAR(*expected, echo->range, 1e-9);
-    echo ? ++echoes : ++silent;
+    if (echo) {
+      EXPECT_NEAR(*expected, echo->range, 1e-9);
+      ++echoes;
+    } else {
+      ++silent;
+    }
   }
   EXPECT_GT(echoes, 1000);
   EXPECT_GT(silent, 100);
@@ -169,7 +173,9 @@ TEST(MclMap, PerTypeConesPickTheNearestVisibleTargetOfEachCone) {
     }
     const std::optional<double> expected = table.expected_range(sensor);
     ASSERT_EQ(nearest.has_value(), expected.has_value());
-    if (nearest) EXPECT_NEAR(*expected, *nearest, 1e-9);
+    if (nearest) {
+      EXPECT_NEAR(*expected, *nearest, 1e-9);
+    }
     echoes += nearest.has_value();
   }
   EXPECT_GT(echoes, 300);

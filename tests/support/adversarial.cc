@@ -42,6 +42,15 @@ std::vector<Observation> equal_ranges(const std::vector<Pose2>& ring, double ran
   return obs;
 }
 
+std::vector<Observation> random_ranges(const std::vector<Pose2>& ring, double min_range, double max_range,
+                                       unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> range(min_range, max_range);
+  std::vector<Observation> obs;
+  for (std::size_t i = 0; i < ring.size(); ++i) obs.push_back({ring[i], range(rng), 0, static_cast<int>(i), 0.0});
+  return obs;
+}
+
 std::vector<Observation> simulated_scan(const FeatureMap& map, const std::vector<Pose2>& ring, unsigned seed) {
   const Scene scene = make_scene(map);
   std::mt19937_64 rng(seed);

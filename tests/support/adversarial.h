@@ -22,6 +22,11 @@ FeatureMap parallel_walls(int count = 200, double spacing = 0.5, double length =
 // One scan of `ring` (robot-frame sensor poses) with every return at `range` metres.
 std::vector<Observation> equal_ranges(const std::vector<Pose2>& ring, double range);
 
+// One scan of `ring` with every return drawn uniformly in [min_range, max_range] (seeded): no
+// pose explains it, so nothing stops the search early.
+std::vector<Observation> random_ranges(const std::vector<Pose2>& ring, double min_range, double max_range,
+                                       unsigned seed);
+
 // One scan of `ring` simulated (the ideal sonar, data/simulator.h) at a seeded random pose in
 // the map's bounding box; returns are kept wherever the pose lands.
 std::vector<Observation> simulated_scan(const FeatureMap& map, const std::vector<Pose2>& ring, unsigned seed);

@@ -77,6 +77,52 @@ TestScene gallery() {
   return finish("gallery", walls, pillars, {Eigen::AlignedBox2d(V(0, 0), V(10, 10))});
 }
 
+TestScene room_grid(int nx, int ny, double room, double door, double wall, unsigned seed) {
+  const double L = room, h = 0.5 * wall;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> offset(0.6, L - 0.6 - door);
+  // Door offsets from the lower (left) end of each wall between rooms: v[i][j] on x = i L between
+  // rows j and j + 1, w[i][j] on y = j L between columns i and i + 1.
+  std::vector<std::vector<double>> v(nx + 1, std::vector<double>(ny + 1, 0.0)), w = v;
+  for (int i = 1; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) v[i][j] = offset(rng);
+  for (int j = 1; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) w[i][j] = offset(rng);
+  // Arms of the walls at node (i, j), from the node to the nearest door.
+  auto north = [&](int i, int j) { return v[i][j]; };
+  auto south = [&](int i, int j) { return L - v[i][j - 1] - door; };
+  auto east = [&](int i, int j) { return w[i][j]; };
+  auto west = [&](int i, int j) { return L - w[i - 1][j] - door; };
+  // The outer wall, counter-clockwise, with the walls between rooms meeting it as bumps.
+  std::vector<V> outer{V(0, 0)};
+  for (int i = 1; i < nx; ++i) outer.insert(outer.end(), {V(i * L - h, 0), V(i * L - h, north(i, 0)), V(i * L + h, north(i, 0)), V(i * L + h, 0)});
+  outer.push_back(V(nx * L, 0));
+  for (int j = 1; j < ny; ++j) {
+    const double a = nx * L - west(nx, j);
+    outer.insert(outer.end(), {V(nx * L, j * L - h), V(a, j * L - h), V(a, j * L + h), V(nx * L, j * L + h)});
+  }
+  outer.push_back(V(nx * L, ny * L));
+  for (int i = nx - 1; i >= 1; --i) {
+    const double a = ny * L - south(i, ny);
+    outer.insert(outer.end(), {V(i * L + h, ny * L), V(i * L + h, a), V(i * L - h, a), V(i * L - h, ny * L)});
+  }
+  outer.push_back(V(0, ny * L));
+  for (int j = ny - 1; j >= 1; --j) outer.insert(outer.end(), {V(0, j * L + h), V(east(0, j), j * L + h), V(east(0, j), j * L - h), V(0, j * L - h)});
+  std::vector<Feature> walls = polygon_walls(outer);
+  std::vector<Eigen::AlignedBox2d> free;
+  // A cross of walls at each inner junction: an obstacle (clockwise).
+  for (int i = 1; i < nx; ++i)
+    for (int j = 1; j < ny; ++j) {
+      const double X = i * L, Y = j * L, e = east(i, j), n = north(i, j), wa = west(i, j), s = south(i, j);
+      std::vector<V> cross{V(X + e, Y - h), V(X + e, Y + h), V(X + h, Y + h), V(X + h, Y + n), V(X - h, Y + n), V(X - h, Y + h),
+                           V(X - wa, Y + h), V(X - wa, Y - h), V(X - h, Y - h), V(X - h, Y - s), V(X + h, Y - s), V(X + h, Y - h)};
+      add(walls, polygon_walls(std::vector<V>(cross.rbegin(), cross.rend())));
+    }
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) free.emplace_back(V(i * L + h, j * L + h), V((i + 1) * L - h, (j + 1) * L - h));
+  return finish("room-grid", walls, {}, free);
+}
+
 Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance) {
   std::uniform_int_distribution<std::size_t> which(0, scene.free.size() - 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -24,6 +24,10 @@ TestScene l_room();
 TestScene corridor(double length = 14.0, unsigned seed = 7);
 // A 10 m x 10 m gallery with four pillars and two display cases (the thesis's Museum).
 TestScene gallery();
+// nx x ny rooms of `room` metres with walls `wall` thick, each wall between two rooms with a
+// door `door` wide at a seeded random place (so no two rooms look alike). About 24 features
+// per room (a cross of walls at each inner junction): 2 x 2 rooms ~50, 15 x 15 ~5000.
+TestScene room_grid(int nx, int ny, double room = 4.0, double door = 1.0, double wall = 0.15, unsigned seed = 3);
 
 // A uniformly drawn pose in the free space, at least `clearance` from every wall and obstacle.
 Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance = 0.45);

@@ -1,0 +1,30 @@
+#include "bench_support.h"
+
+#include <algorithm>
+
+namespace echoloc::bench {
+
+std::vector<std::vector<Observation>> simulate_scans(const Scene& scene, const std::vector<Pose2>& ring,
+                                                     const std::function<Pose2(std::mt19937_64&)>& draw, int count,
+                                                     std::mt19937_64& rng, const SimulatorConfig& sim) {
+  const Simulator simulator(scene, sim);
+  std::vector<std::vector<Observation>> scans;
+  for (int k = 0; k < count; ++k) {
+    const auto ranges = simulator.scan(ring, draw(rng), rng);
+    std::vector<Observation> obs;
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      if (ranges[i]) obs.push_back({ring[i], *ranges[i], 0, static_cast<int>(i), 0.0});
+    scans.push_back(std::move(obs));
+  }
+  return scans;
+}
+
+void Timings::report(benchmark::State& state) const {
+  if (ms_.empty()) return;
+  std::vector<double> ms = ms_;
+  std::sort(ms.begin(), ms.end());
+  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["p95_ms"] = ms[std::min(ms.size() - 1, ms.size() * 95 / 100)];
+}
+
+}  // namespace echoloc::bench

@@ -1,0 +1,73 @@
+// The Monte Carlo localization baseline (relocation/mcl.h): what its expected-range table costs
+// per map (build_ms, table_MiB), and how fast the filter runs: each iteration is MCL over a
+// 10-frame window of the shipped drive with `particles` particles (default MclConfig otherwise);
+// items_per_second is particle updates (one motion sample and one 24-sonar weighting) per second.
+//
+//   build/bin/echoloc_bench --benchmark_filter=Mcl
+#include <benchmark/benchmark.h>
+
+#include <map>
+
+#include "bench_support.h"
+#include "relocation/mcl.h"
+
+namespace echoloc {
+namespace {
+
+struct Drive {
+  FeatureMap map;
+  SonarLog log;
+};
+
+const Drive& shipped(const std::string& env) {
+  static std::map<std::string, Drive> cache;
+  auto it = cache.find(env);
+  if (it == cache.end()) {
+    const std::string root = ECHOLOC_SOURCE_DIR;
+    it = cache.emplace(env, Drive{read_map(root + "/maps/environments/" + env + ".json"),
+                                  read_log(root + "/data/datasets/" + env + "-drive.json")}).first;
+  }
+  return it->second;
+}
+
+MclConfig config(const SonarLog& log, int particles) {
+  MclConfig c;
+  c.particles = particles;
+  c.min_range = log.min_range;
+  c.max_range = log.max_range;
+  return c;
+}
+
+void BM_MclTable(benchmark::State& state, const std::string& env) {
+  const Drive& d = shipped(env);
+  std::size_t bytes = 0;
+  for (auto _ : state) bytes = MclMap(d.map, config(d.log, 1).map_config()).table_bytes();
+  state.counters["table_MiB"] = bytes / bench::kMiB;
+  state.counters["features"] = static_cast<double>(d.map.features.size());
+}
+
+void BM_MclWindow(benchmark::State& state, const std::string& env) {
+  const Drive& d = shipped(env);
+  const MonteCarloLocalizer mcl(d.map, config(d.log, static_cast<int>(state.range(0))));
+  const int frames = static_cast<int>(d.log.frames.size());
+  long long updates = 0;
+  int next = 0;
+  for (auto _ : state) {
+    const int last = 9 + (next++ * 37) % (frames - 9);
+    const MclResult r = mcl.localize(d.log, last - 9, last);
+    updates += r.particle_updates;
+    benchmark::DoNotOptimize(r.result.solutions.data());
+  }
+  state.SetItemsProcessed(updates);
+  state.counters["particles"] = static_cast<double>(state.range(0));
+}
+
+BENCHMARK_CAPTURE(BM_MclTable, museum, std::string("museum"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_MclTable, building1, std::string("building1"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_MclTable, infinite_corridor, std::string("infinite_corridor"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_MclWindow, museum, std::string("museum"))->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_MclWindow, building1, std::string("building1"))->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_MclWindow, infinite_corridor, std::string("infinite_corridor"))->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace echoloc

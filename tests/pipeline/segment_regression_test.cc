@@ -1,0 +1,113 @@
+// Regression floors for segment (multi-vantage) relocation on the shipped drives
+// (data/datasets/<env>-drive.json: realistic simulated sonar, drifting odometry, people):
+// windows of 40 frames (6 m of travel at most), local map + alignment + verification with
+// every return (pipeline/segment_relocation.h). Floors are the measured top-1 rates less a
+// margin of about one segment in twenty.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "maps/feature_map.h"
+#include "pipeline/evaluate.h"
+#include "pipeline/segment_relocation.h"
+
+namespace echoloc {
+namespace {
+
+struct Floor {
+  const char* env;
+  int stride;
+  double top1;  // measured 2026-12-14, less the margin
+};
+
+class SegmentRegression : public ::testing::TestWithParam<Floor> {};
+
+TEST_P(SegmentRegression, TopOneSuccessOnFortyFrameWindowsStaysAboveItsFloor) {
+  const Floor f = GetParam();
+  const std::string root = ECHOLOC_SOURCE_DIR;
+  const FeatureMap map = read_map(root + "/maps/environments/" + f.env + ".json");
+  const SonarLog log = read_log(root + "/data/datasets/" + f.env + "-drive.json");
+  RelocationConfig config;
+  config.min_range = log.min_range;
+  config.max_range = log.max_range;
+  const SegmentRelocator relocator(map, config);
+  EvaluationConfig ec;
+  ec.window = 40;
+  ec.stride = f.stride;
+  const EvaluationSummary s = summarize(evaluate(search_method(relocator, log), log, ec));
+  ASSERT_GE(s.segments, 9);
+  EXPECT_GE(double(s.top1) / s.segments, f.top1) << f.env << ": top-1 " << s.top1 << "/" << s.segments;
+  EXPECT_LT(s.median_position_error, 0.05) << f.env;
+  EXPECT_EQ(s.incomplete, 0);
+}
+
+// Measured (window 40): building1 18/18 and building5 19/19 at stride 20, infinite_corridor
+// 40/41 at stride 40 (78/81 at stride 20).
+INSTANTIATE_TEST_SUITE_P(Drives, SegmentRegression,
+                         ::testing::Values(Floor{"building1", 20, 0.94}, Floor{"building5", 20, 0.94},
+                                           Floor{"infinite_corridor", 40, 0.90}),
+                         [](const auto& info) { return std::string(info.param.env); });
+
+TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
+  // The last frame alone and the 40-frame window ending there, on the corridor drive: the
+  // window must be right wherever the scan is, and right more often.
+  const std::string root = ECHOLOC_SOURCE_DIR;
+  const FeatureMap map = read_map(root + "/maps/environments/infinite_corridor.json");
+  const SonarLog log = read_log(root + "/data/datasets/infinite_corridor-drive.json");
+  RelocationConfig config;
+  config.min_range = log.min_range;
+  config.max_range = log.max_range;
+  const SegmentRelocator relocator(map, config);
+  int scan_right = 0, window_right = 0, lost = 0;
+  for (int last = 239; last < int(log.frames.size()); last += 160) {
+    const auto right = [&](const RelocationResult& r) {
+      if (r.solutions.empty()) return false;
+      const Pose2 p = r.solutions[0].pose, t = *log.frames[last].truth;
+      return std::hypot(p.x - t.x, p.y - t.y) <= 0.10 && std::abs(wrap_angle(p.theta - t.theta)) <= 5.0 * std::numbers::pi / 180.0;
+    };
+    const bool scan = right(relocator.relocate(observations(log, last, last)));
+    const bool window = right(relocator.relocate(observations(log, last - 39, last)));
+    scan_right += scan;
+    window_right += window;
+    lost += scan && !window;
+  }
+  EXPECT_GT(window_right, scan_right);
+  EXPECT_LE(lost, 1);
+}
+
+}  // namespace
+}  // namespace echoloc
+
+namespace echoloc {
+namespace {
+
+TEST(SegmentRelocation, TheResultIsIdenticalForAnyThreadCount) {
+  const std::string root = ECHOLOC_SOURCE_DIR;
+  const FeatureMap map = read_map(root + "/maps/environments/building5.json");
+  const SonarLog log = read_log(root + "/data/datasets/building5-drive.json");
+  std::vector<RelocationResult> results;
+  for (const int threads : {1, 2, 3, 8}) {
+    RelocationConfig config;
+    config.min_range = log.min_range;
+    config.max_range = log.max_range;
+    config.threads = threads;
+    const SegmentRelocator relocator(map, config);
+    for (const int last : {59, 219, 339}) results.push_back(relocator.relocate(observations(log, last - 39, last)));
+  }
+  for (std::size_t k = 3; k < results.size(); ++k) {
+    const RelocationResult &a = results[k % 3], &b = results[k];
+    ASSERT_EQ(a.solutions.size(), b.solutions.size());
+    for (std::size_t s = 0; s < a.solutions.size(); ++s) {
+      EXPECT_EQ(a.solutions[s].pose.x, b.solutions[s].pose.x);  // bitwise: not near, equal
+      EXPECT_EQ(a.solutions[s].pose.y, b.solutions[s].pose.y);
+      EXPECT_EQ(a.solutions[s].pose.theta, b.solutions[s].pose.theta);
+      EXPECT_EQ(a.solutions[s].matches, b.solutions[s].matches);
+      EXPECT_EQ(a.solutions[s].cluster_size, b.solutions[s].cluster_size);
+    }
+    EXPECT_EQ(a.stats.refined, b.stats.refined);
+  }
+}
+
+}  // namespace
+}  // namespace echoloc
