@@ -21,6 +21,7 @@ ScanPoints laser_points(const LaserScan& scan, const Pose2& laser_pose, double m
     out.after_gap.push_back(gap);
     gap = false;
   }
+  if (gap) out.after_gap.push_back(1);  // beams without a return follow the last point
   return out;
 }
 

@@ -2,7 +2,8 @@
 // A laser scan (data/carmen.h) as the points of maps/scan_lines.h: beam i at angle
 // start_angle + i * angular_resolution in the laser frame; a reading r in (min_range,
 // min(max_range, scan.max_range)) is a point, any other reading (no return, the laser's "max
-// range" convention, too near, too far to use) is a gap before the next point.
+// range" convention, too near, too far to use) is a gap before the next point (or after the
+// last one).
 #include "data/carmen.h"
 #include "maps/scan_lines.h"
 

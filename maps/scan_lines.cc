@@ -119,10 +119,11 @@ std::optional<CircleFit> arc_of(const ScanPoints& s, int first, int last, const 
   return circle;
 }
 
-// Step 4: is the end `i` of a cluster, next to point `j` (the neighbouring cluster's end), free?
+// Step 4: is the end `i` of a cluster, next to point `j` (the neighbouring cluster's end; -1 at
+// the ends of the scan), free?
 bool free_end(const ScanPoints& s, int i, int j, bool gap, const ScanLinesConfig& c) {
   if (gap) return true;
-  return (s.points[j] - s.origin(j)).norm() > (s.points[i] - s.origin(i)).norm() + c.break_distance;
+  return j >= 0 && (s.points[j] - s.origin(j)).norm() > (s.points[i] - s.origin(i)).norm() + c.break_distance;
 }
 
 // Step 4: where the surface of `piece` ends beyond its end point `i` (`inner`: the piece's
@@ -163,6 +164,8 @@ std::vector<ScanCluster> segment_scan(const ScanPoints& scan, const ScanLinesCon
   config.validate();
   if (scan.origins.size() != 1 && scan.origins.size() != scan.points.size())
     throw ConfigError("scan lines: origins must hold one entry or one per point");
+  if (scan.after_gap.size() > scan.points.size() + 1)
+    throw ConfigError("scan lines: after_gap must hold at most one entry per point and one more");
   const int n = static_cast<int>(scan.points.size());
   std::vector<ScanCluster> clusters;
   for (int first = 0; first < n;) {
@@ -181,9 +184,9 @@ std::vector<ScanCluster> segment_scan(const ScanPoints& scan, const ScanLinesCon
     }
     if (!cluster.pieces.empty()) {
       const LinePiece &front = cluster.pieces.front(), &back = cluster.pieces.back();
-      if (first > 0 && front.first == first && free_end(scan, first, first - 1, scan.gap_before(first), config))
+      if (front.first == first && free_end(scan, first, first - 1, scan.gap_before(first), config))
         cluster.free_first = end_beyond(scan, front, first, std::min(first + 1, front.last), config);
-      if (last + 1 < n && back.last == last && free_end(scan, last, last + 1, scan.gap_before(last + 1), config))
+      if (back.last == last && free_end(scan, last, last + 1 < n ? last + 1 : -1, scan.gap_before(last + 1), config))
         cluster.free_last = end_beyond(scan, back, last, std::max(last - 1, back.first), config);
     }
     clusters.push_back(std::move(cluster));

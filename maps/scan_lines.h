@@ -22,7 +22,8 @@
 //     the surface really ends there (a door jamb, the end of a wall), between the last beam
 //     that hit it and the next one. If a piece reaches that end, the free end is put on the
 //     piece's line half a beam step beyond the last point (at most max_vertex_gap beyond). The
-//     first and last points of the scan are not free ends (the field of view ends there).
+//     first and last points of the scan are free ends only if beams without a return lie
+//     beyond them (otherwise the field of view ends there, not the surface).
 //  5. Circles: a cluster of min_circle_points or more, spanning at most 2 max_radius, that a
 //     circle fits within circle_tolerance (radius in [min_radius, max_radius], centre beyond the
 //     arc from the sensor) better than a line (line rms over twice the circle rms, some point
@@ -59,7 +60,9 @@ struct ScanLinesConfig {
 struct ScanPoints {
   std::vector<Eigen::Vector2d> origins;   // where each point was sensed from; one entry: all
   std::vector<Eigen::Vector2d> points;
-  std::vector<std::uint8_t> after_gap;    // 1: beams without a return precede point i (may be empty)
+  // 1: beams without a return precede point i (may be empty); an extra last entry: they follow
+  // the last point.
+  std::vector<std::uint8_t> after_gap;
 
   const Eigen::Vector2d& origin(std::size_t i) const { return origins.size() == 1 ? origins[0] : origins[i]; }
   bool gap_before(std::size_t i) const { return i < after_gap.size() && after_gap[i]; }

@@ -15,6 +15,20 @@ std::string num(double v) {
   return buf;
 }
 
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 std::string xy(const Eigen::Vector2d& p) { return num(p.x()) + " " + num(-p.y()); }  // y up
 
 }  // namespace
@@ -37,7 +51,7 @@ std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, do
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width_px) + "\" height=\"" +
                     num(height_px) + "\" viewBox=\"" + num(box.min().x()) + " " + num(-box.max().y()) + " " +
                     num(box.sizes().x()) + " " + num(box.sizes().y()) + "\">\n";
-  svg += "<title>" + map.name + ": " + std::to_string(map.features.size()) + " features over the laser points</title>\n";
+  svg += "<title>" + escaped(map.name) + ": " + std::to_string(map.features.size()) + " features over the laser points</title>\n";
   svg += "<rect x=\"" + num(box.min().x()) + "\" y=\"" + num(-box.max().y()) + "\" width=\"" + num(box.sizes().x()) +
          "\" height=\"" + num(box.sizes().y()) + "\" fill=\"white\"/>\n";
   // Laser points, one dot per `dot` square.
@@ -71,6 +85,12 @@ std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, do
         break;
     }
   }
+  // Legend, top left.
+  const double size = 14.0 * px;
+  const Eigen::Vector2d at(box.min().x() + 10.0 * px, box.max().y() - 10.0 * px - size);
+  svg += "<text x=\"" + num(at.x()) + "\" y=\"" + num(-at.y()) + "\" font-family=\"sans-serif\" font-size=\"" +
+         num(size) + "\">" + escaped(map.name) + ": walls (blue), corners (red), edges (orange), cylinders (green) over the "
+         "laser points (grey)</text>\n";
   svg += "</svg>\n";
   return svg;
 }

@@ -57,33 +57,33 @@ def report(context, results):
         rows = []
         for p, b in single:
             name = p[1] if p[0] == "environment_scans" else p[0].replace("BM_SingleScan_", "")
-            rows.append([name, num(b.get("features"), 0), num(b.get("median_ms")), num(b.get("p95_ms")),
-                         num(b.get("build_ms")), num(b.get("index_MiB"), 2), num(b.get("peak_MiB"), 2)])
+            rows.append([name, num(b.get("features"), 0), num(b.get("median_cpu_ms")), num(b.get("p95_cpu_ms")), num(b.get("median_ms")),
+                         num(b.get("build_cpu_ms")), num(b.get("index_MiB"), 2), num(b.get("peak_MiB"), 2)])
         out.append("### Single-scan relocation (24-sonar B21 ring, ideal sonar, 30 scans per map)\n")
-        out.append(table(["map", "features", "median ms", "p95 ms", "index build ms", "index MiB", "peak MiB per scan"], rows))
+        out.append(table(["map", "features", "median CPU ms", "p95 CPU ms", "median wall ms", "index build CPU ms", "index MiB", "peak MiB per scan"], rows))
 
     segs = pick(["BM_Segment"])
     if segs:
         rows = [[p[0].replace("BM_Segment_", ""), p[1], num(b.get("features"), 0), num(b.get("returns"), 0),
-                 num(b.get("median_ms")), num(b.get("p95_ms")), num(b.get("peak_MiB"), 2)] for p, b in segs]
+                 num(b.get("median_cpu_ms")), num(b.get("p95_cpu_ms")), num(b.get("median_ms")), num(b.get("peak_MiB"), 2)] for p, b in segs]
         out.append("### Segment relocation (realistic sonar drives, 8 segments each)\n")
-        out.append(table(["drive", "window", "features", "returns", "median ms", "p95 ms", "peak MiB"], rows))
+        out.append(table(["drive", "window", "features", "returns", "median CPU ms", "p95 CPU ms", "median wall ms", "peak MiB"], rows))
 
     feats = pick(["BM_Scaling_Corridor", "BM_Scaling_RoomGrid"])
     if feats:
         rows = []
         for p, b in feats:
             kind = "corridor" if "Corridor" in p[0] else "%sx%s rooms" % (p[1], p[1])
-            rows.append([kind, num(b.get("features"), 0), num(b.get("median_ms")), num(b.get("p95_ms")),
-                         num(b.get("build_ms")), num(b.get("index_MiB"), 2), num(b.get("peak_MiB"), 2)])
+            rows.append([kind, num(b.get("features"), 0), num(b.get("median_cpu_ms")), num(b.get("p95_cpu_ms")),
+                         num(b.get("build_cpu_ms")), num(b.get("index_MiB"), 2), num(b.get("peak_MiB"), 2)])
         out.append("### Cost against map features (single scans, 24 sonars)\n")
-        out.append(table(["map", "features", "median ms", "p95 ms", "index build ms", "index MiB", "peak MiB"], rows))
+        out.append(table(["map", "features", "median CPU ms", "p95 CPU ms", "index build CPU ms", "index MiB", "peak MiB"], rows))
 
     rets = pick(["BM_Scaling_Returns"])
     if rets:
-        rows = [[p[0].replace("BM_Scaling_Returns", ""), p[1], num(b.get("median_ms")), num(b.get("p95_ms"))] for p, b in rets]
+        rows = [[p[0].replace("BM_Scaling_Returns", ""), p[1], num(b.get("median_cpu_ms")), num(b.get("p95_cpu_ms"))] for p, b in rets]
         out.append("### Cost against sonars per scan\n")
-        out.append(table(["map", "sonars", "median ms", "p95 ms"], rows))
+        out.append(table(["map", "sonars", "median CPU ms", "p95 CPU ms"], rows))
 
     mcl = pick(["BM_Mcl"])
     if mcl:
@@ -112,10 +112,10 @@ def report(context, results):
 def svg(results, path):
     series = {"corridors": [], "grids of rooms": []}
     for p, b in results:
-        if p[0] == "BM_Scaling_Corridor" and b.get("median_ms"):
-            series["corridors"].append((b["features"], b["median_ms"], b.get("p95_ms")))
-        if p[0] == "BM_Scaling_RoomGrid" and b.get("median_ms"):
-            series["grids of rooms"].append((b["features"], b["median_ms"], b.get("p95_ms")))
+        if p[0] == "BM_Scaling_Corridor" and b.get("median_cpu_ms"):
+            series["corridors"].append((b["features"], b["median_cpu_ms"], b.get("p95_cpu_ms")))
+        if p[0] == "BM_Scaling_RoomGrid" and b.get("median_cpu_ms"):
+            series["grids of rooms"].append((b["features"], b["median_cpu_ms"], b.get("p95_cpu_ms")))
     points = [pt for s in series.values() for pt in s]
     if len(points) < 2:
         return False
@@ -144,7 +144,7 @@ def svg(results, path):
             e.append('<text x="%d" y="%.1f" text-anchor="end">%g</text>' % (L - 6, Y(v) + 4, v))
     e.append('<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="black"/>' % (L, T, W - L - R, H - T - B))
     e.append('<text x="%d" y="%d" text-anchor="middle">map features</text>' % ((L + W - R) // 2, H - 20))
-    e.append('<text x="16" y="%d" text-anchor="middle" transform="rotate(-90 16 %d)">ms per scan (median; p95 dotted)</text>' % ((T + H - B) // 2, (T + H - B) // 2))
+    e.append('<text x="16" y="%d" text-anchor="middle" transform="rotate(-90 16 %d)">CPU ms per scan (median; p95 dotted)</text>' % ((T + H - B) // 2, (T + H - B) // 2))
     e.append('<text x="%d" y="18" text-anchor="middle">Single-scan relocation cost, 24 sonars</text>' % ((L + W - R) // 2))
     colours = {"corridors": "#1f77b4", "grids of rooms": "#d62728"}
     legend_y = T + 16

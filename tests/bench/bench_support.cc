@@ -1,6 +1,7 @@
 #include "bench_support.h"
 
 #include <algorithm>
+#include <string>
 
 namespace echoloc::bench {
 
@@ -21,10 +22,13 @@ std::vector<std::vector<Observation>> simulate_scans(const Scene& scene, const s
 
 void Timings::report(benchmark::State& state) const {
   if (ms_.empty()) return;
-  std::vector<double> ms = ms_;
-  std::sort(ms.begin(), ms.end());
-  state.counters["median_ms"] = ms[ms.size() / 2];
-  state.counters["p95_ms"] = ms[std::min(ms.size() - 1, ms.size() * 95 / 100)];
+  auto put = [&](std::vector<double> v, const std::string& name) {
+    std::sort(v.begin(), v.end());
+    state.counters["median_" + name] = v[v.size() / 2];
+    state.counters["p95_" + name] = v[std::min(v.size() - 1, v.size() * 95 / 100)];
+  };
+  put(ms_, "ms");
+  put(cpu_ms_, "cpu_ms");
 }
 
 }  // namespace echoloc::bench

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstddef>
 #include <functional>
 #include <random>
@@ -21,16 +22,29 @@ std::vector<std::vector<Observation>> simulate_scans(const Scene& scene, const s
                                                      const std::function<Pose2(std::mt19937_64&)>& draw, int count,
                                                      std::mt19937_64& rng, const SimulatorConfig& sim = {});
 
-// Times of the iterations, reported as median_ms and p95_ms.
+// Wall-clock and process CPU times of the iterations, reported as median_ms and p95_ms (wall)
+// and median_cpu_ms and p95_cpu_ms (CPU of every thread: the figure to trust on a loaded
+// machine, where wall time also counts waiting for a core).
 class Timings {
  public:
   using Clock = std::chrono::steady_clock;
-  void add(Clock::time_point start) { ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count()); }
+  struct Start {
+    Clock::time_point wall;
+    std::clock_t cpu;
+  };
+  static Start now() { return {Clock::now(), std::clock()}; }
+  void add(const Start& start) {
+    ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start.wall).count());
+    cpu_ms_.push_back(1000.0 * double(std::clock() - start.cpu) / CLOCKS_PER_SEC);
+  }
   void report(benchmark::State& state) const;
 
  private:
-  std::vector<double> ms_;
+  std::vector<double> ms_, cpu_ms_;
 };
+
+// CPU milliseconds of the process since `start`.
+inline double cpu_ms_since(const Timings::Start& start) { return 1000.0 * double(std::clock() - start.cpu) / CLOCKS_PER_SEC; }
 
 // Live heap bytes, and the most seen since the last reset_heap_peak().
 std::size_t heap_bytes();

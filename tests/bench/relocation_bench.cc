@@ -3,8 +3,9 @@
 // features, <= 200 ms in a 240 m corridor of ~800), on every shipped environment, and what a
 // map's index costs to build and to hold. Each iteration relocates the next of 30 scans simulated
 // at seeded free poses (the ideal sonar: README's table; realistic scans are in segment_bench).
-// Counters: median_ms and p95_ms per scan, features, build_ms and index_MiB (the Relocator's
-// construction), peak_MiB (the most heap a relocation needed above what was live before it).
+// Counters: median and p95 per scan (wall: median_ms, p95_ms; CPU: median_cpu_ms, p95_cpu_ms),
+// features, build_cpu_ms and index_MiB (the Relocator's construction: CPU time and the heap it
+// keeps), peak_MiB (the most heap a relocation needed above what was live before it).
 //
 //   build/bin/echoloc_bench --benchmark_filter=SingleScan
 #include <benchmark/benchmark.h>
@@ -26,9 +27,9 @@ using DrawPose = std::function<Pose2(std::mt19937_64&)>;
 void relocate_scans(benchmark::State& state, const FeatureMap& map, const DrawPose& draw) {
   const Scene scene = make_scene(map);
   const std::size_t before = bench::heap_bytes();
-  const auto built = bench::Timings::Clock::now();
+  const auto built = bench::Timings::now();
   const Relocator relocator(scene, RelocationConfig{});
-  const double build_ms = std::chrono::duration<double, std::milli>(bench::Timings::Clock::now() - built).count();
+  const double build_ms = bench::cpu_ms_since(built);
   const double index_mib = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(2024);
   const auto scans = bench::simulate_scans(scene, ring_b21(), draw, 30, rng);
@@ -37,14 +38,14 @@ void relocate_scans(benchmark::State& state, const FeatureMap& map, const DrawPo
   for (auto _ : state) {
     const std::size_t live = bench::heap_bytes();
     bench::reset_heap_peak();
-    const auto t0 = bench::Timings::Clock::now();
+    const auto t0 = bench::Timings::now();
     benchmark::DoNotOptimize(relocator.relocate(scans[next++ % scans.size()]));
     timings.add(t0);
     peak = std::max(peak, bench::heap_peak() - live);
   }
   timings.report(state);
   state.counters["features"] = static_cast<double>(map.features.size());
-  state.counters["build_ms"] = build_ms;
+  state.counters["build_cpu_ms"] = build_ms;
   state.counters["index_MiB"] = index_mib;
   state.counters["peak_MiB"] = peak / bench::kMiB;
 }

@@ -21,9 +21,9 @@ namespace {
 void relocate(benchmark::State& state, const testing::TestScene& scene, const std::vector<Pose2>& ring) {
   const Scene s = make_scene(scene.map);
   const std::size_t before = bench::heap_bytes();
-  const auto built = bench::Timings::Clock::now();
+  const auto built = bench::Timings::now();
   const Relocator relocator(s, RelocationConfig{});
-  state.counters["build_ms"] = std::chrono::duration<double, std::milli>(bench::Timings::Clock::now() - built).count();
+  state.counters["build_cpu_ms"] = bench::cpu_ms_since(built);
   state.counters["index_MiB"] = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(99);
   const auto scans = bench::simulate_scans(s, ring, [&](std::mt19937_64& r) { return testing::random_pose(scene, r); }, 12, rng);
@@ -32,7 +32,7 @@ void relocate(benchmark::State& state, const testing::TestScene& scene, const st
   for (auto _ : state) {
     const std::size_t live = bench::heap_bytes();
     bench::reset_heap_peak();
-    const auto t0 = bench::Timings::Clock::now();
+    const auto t0 = bench::Timings::now();
     benchmark::DoNotOptimize(relocator.relocate(scans[next++ % scans.size()]));
     timings.add(t0);
     peak = std::max(peak, bench::heap_peak() - live);

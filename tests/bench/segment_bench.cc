@@ -3,7 +3,8 @@
 // the corridor environments (data/datasets/<env>-drive.json: realistic sonar, people, drifting
 // odometry) and on a drive down a simulated 240 m corridor (tests/support corridor, ~800
 // features, same sonar). Each iteration relocates the next of 8 segments spread evenly along
-// the drive; counters: median_ms, p95_ms, returns (mean observations per segment), peak_MiB.
+// the drive; counters: median and p95 wall and CPU ms (as relocation_bench), returns (mean
+// observations per segment), peak_MiB.
 //
 //   build/bin/echoloc_bench --benchmark_filter=Segment
 #include <benchmark/benchmark.h>
@@ -70,7 +71,7 @@ void segments(benchmark::State& state, const Drive& drive) {
   for (auto _ : state) {
     const std::size_t live = bench::heap_bytes();
     bench::reset_heap_peak();
-    const auto t0 = bench::Timings::Clock::now();
+    const auto t0 = bench::Timings::now();
     benchmark::DoNotOptimize(relocator.relocate(segs[next++ % segs.size()]));
     timings.add(t0);
     peak = std::max(peak, bench::heap_peak() - live);

@@ -156,7 +156,8 @@ TEST(Extract, ParallelWallsOfOneThickWallStaySeparate) {
       scans.push_back(laser_points(scan, scan.pose, 0.05, 20.0));
     }
   }
-  const auto planes = of_type(extract_map(scans).map, TargetType::Plane);
+  const Extraction ex = extract_map(scans);
+  const auto planes = of_type(ex.map, TargetType::Plane);
   ASSERT_EQ(planes.size(), 2u);
   for (const Target* p : planes) {
     const bool upper = p->a.y() > 0.1;
