@@ -1,4 +1,5 @@
-// Segment relocation speed: windows of 1, 5, 10, 20 and 40 frames carried together by odometry
+// Segment relocation speed (pipeline/segment_relocation.h: local map, alignment, the last scan's
+// search, verification with every return): windows of 1, 5, 10, 20 and 40 frames carried together by odometry
 // (issue 7 target: a 40-frame segment in a 240 m corridor <= 500 ms), on the shipped drives of
 // the corridor environments (data/datasets/<env>-drive.json: realistic sonar, people, drifting
 // odometry) and on a drive down a simulated 240 m corridor (tests/support corridor, ~800
@@ -17,7 +18,7 @@
 #include "data/rings.h"
 #include "data/trajectory.h"
 #include "maps/environments.h"
-#include "relocation/relocate.h"
+#include "pipeline/segment_relocation.h"
 #include "support/scenes.h"
 
 namespace echoloc {
@@ -58,7 +59,7 @@ void segments(benchmark::State& state, const Drive& drive) {
   RelocationConfig config;
   config.min_range = drive.log.min_range;
   config.max_range = drive.log.max_range;
-  const Relocator relocator(make_scene(drive.map), config);
+  const SegmentRelocator relocator(drive.map, config);  // local map + alignment + verification
   std::vector<std::vector<Observation>> segs;
   double returns = 0;
   for (int k = 0; k < 8; ++k) {

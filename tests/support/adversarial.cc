@@ -13,12 +13,11 @@ FeatureMap random_walls(int count, double size, unsigned seed) {
   FeatureMap map;
   map.name = std::to_string(count) + " random walls";
   for (int k = 0; k < count; ++k) {
-    Feature f;
-    f.target.type = TargetType::Plane;
-    f.target.a = {where(rng), where(rng)};
-    const double t = heading(rng), l = length(rng);
-    f.target.b = f.target.a + l * Eigen::Vector2d(std::cos(t), std::sin(t));
-    map.features.push_back(f);
+    Target& t = map.features.emplace_back().target;
+    t.type = TargetType::Plane;
+    t.a = {where(rng), where(rng)};
+    const double theta = heading(rng), l = length(rng);
+    t.b = t.a + l * Eigen::Vector2d(std::cos(theta), std::sin(theta));
   }
   return map;
 }
@@ -27,11 +26,10 @@ FeatureMap parallel_walls(int count, double spacing, double length) {
   FeatureMap map;
   map.name = std::to_string(count) + " parallel walls";
   for (int k = 0; k < count; ++k) {
-    Feature f;
-    f.target.type = TargetType::Plane;
-    f.target.a = {0.0, k * spacing};
-    f.target.b = {length, k * spacing};
-    map.features.push_back(f);
+    Target& t = map.features.emplace_back().target;
+    t.type = TargetType::Plane;
+    t.a = {0.0, k * spacing};
+    t.b = {length, k * spacing};
   }
   return map;
 }
