@@ -2,6 +2,7 @@
 #include <boost/program_options.hpp>
 
 #include "data/observations.h"
+#include "geometry/errors.h"
 #include "data/sonar_log.h"
 #include "local_mapping/local_map.h"
 #include "maps/feature_map.h"
@@ -32,7 +33,13 @@ int local_map(const std::vector<std::string>& args, Context& ctx) {
   const std::string out = required(vm, "out");
   c.beta = beta_deg * LocalMapConfig::kDeg;
   c.max_range = vm.count("max-range") ? vm["max-range"].as<double>() : std::min(c.max_range, log.max_range);
-  const LocalMap local = build_local_map(observations(log, range.first, range.last), c);
+  const std::vector<Observation> obs = observations(log, range.first, range.last);
+  const LocalMap local = build_local_map(obs, c);
+  if (local.features.empty())  // echoloc-map/1 holds at least one feature
+    throw InputError(required(vm, "log") + ": frames " + std::to_string(range.first) + ":" + std::to_string(range.last) +
+                     ": no feature could be fused from " + std::to_string(obs.size()) + " returns (each needs " +
+                     std::to_string(c.min_support) + " agreeing returns seen from " + std::to_string(c.min_view_baseline) +
+                     " m apart)");
   write_map(local.feature_map("local map of frames " + std::to_string(range.first) + ":" + std::to_string(range.last)), out);
   return 0;
 }

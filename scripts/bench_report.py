@@ -31,6 +31,8 @@ def num(v, digits=1):
         return "-"
     if abs(v) >= 100:
         return "%.0f" % v
+    if 0 < abs(v) < 1 and digits < 2:
+        return "%.2f" % v
     return ("%%.%df" % digits) % v
 
 
@@ -90,13 +92,13 @@ def report(context, results):
         rows = []
         for p, b in mcl:
             if p[0] == "BM_MclTable":
-                rows.append([p[1], "table", "-", num(b.get("real_time")), num(b.get("table_MiB"), 1), "-"])
+                rows.append([p[1], "expected-range table", "-", num(b.get("cpu_time")), num(b.get("table_MiB"), 1), "-"])
             else:
                 rate = b.get("items_per_second")
-                rows.append([p[1], "10-frame window", p[2], num(b.get("real_time")), "-",
+                rows.append([p[1], "10-frame window", p[2], num(b.get("cpu_time")), "-",
                              "%.2g" % rate if rate else "-"])
         out.append("### Monte Carlo localization (baseline)\n")
-        out.append(table(["map", "what", "particles", "ms", "MiB", "particle updates / s"], rows))
+        out.append(table(["map", "what", "particles", "CPU ms", "MiB", "particle updates / CPU s"], rows))
 
     rest = [(p, b) for p, b in results if id(b) not in used]
     if rest:

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 
+#include "maps/feature_map.h"
 #include "support/bad_inputs.h"
 #include <signal.h>
 #include <spawn.h>
@@ -298,6 +299,11 @@ std::vector<UsageCase> usage_cases() {
       {"FramesReversed", relocate_args({"--frames", "5:2"}), "5:2"},
       {"FramesNotNumbers", relocate_args({"--frames", "abc"}), "abc"},
       {"FramesNegative", relocate_args({"--frames", "-1:2"}), "-1:2"},
+      {"BadSegmentMethod", relocate_args({"--frames", "0:2", "--segment-method", "magic"}), "--segment-method"},
+      {"NegativeThreads", relocate_args({"--frame", "0", "--threads", "-1"}), "threads"},
+      {"LocalMapNoFrames", {"local-map", "--log", kGoodLog, "--out", "@TMP@/l.json"}, "--frames"},
+      {"LocalMapFramesOutOfRange", {"local-map", "--log", kGoodLog, "--frames", "0:99", "--out", "@TMP@/l.json"}, "99"},
+      {"LocalMapBadSupport", {"local-map", "--log", kGoodLog, "--frames", "0:2", "--min-support", "2", "--out", "@TMP@/l.json"}, "min_support"},
       {"FramesTrailingGarbage", relocate_args({"--frames", "0:2x"}), "0:2x"},
       {"RangeToleranceNegative", relocate_args({"--frame", "0", "--range-tolerance", "-1"}), "range_tolerance"},
       {"BetaTooLarge", relocate_args({"--frame", "0", "--beta-deg", "400"}), "beta"},
@@ -472,6 +478,30 @@ TEST(CliGood, RelocateFrameRange) {
   const std::vector<json> objects = json_lines(r.out);
   ASSERT_EQ(objects.size(), 1u) << r;
   expect_result(objects[0], 0, 2);
+}
+
+TEST(CliGood, LocalMapWritesAReadableMap) {
+  const std::string out = (scratch() / "local map.json").string();
+  const std::string drive = std::string(ECHOLOC_SOURCE_DIR) + "/data/datasets/building1-drive.json";
+  const Outcome r = run_echoloc({"local-map", "--log", drive, "--frames", "0:39", "--out", out});
+  expect_success(r);
+  EXPECT_GE(echoloc::read_map(out).features.size(), 10u) << r;
+  // Too few returns to fuse anything: an error, not an empty (invalid) map.
+  const Outcome few = run_echoloc({"local-map", "--log", kGoodLog, "--frames", "0:2", "--out", out});
+  expect_one_line_failure(few);
+  EXPECT_NE(few.err.find("no feature"), std::string::npos) << few;
+}
+
+TEST(CliGood, RelocateFrameRangeSameForEveryMethodAndThreadCount) {
+  const Outcome a = run_echoloc(relocate_args({"--frames", "0:2", "--threads", "1"}));
+  const Outcome b = run_echoloc(relocate_args({"--frames", "0:2", "--threads", "4"}));
+  const Outcome c = run_echoloc(relocate_args({"--frames", "0:2", "--segment-method", "search"}));
+  for (const Outcome* r : {&a, &b, &c}) expect_success(*r);
+  json ja = json_lines(a.out).at(0), jb = json_lines(b.out).at(0);
+  ja.erase("elapsed_ms");
+  jb.erase("elapsed_ms");
+  EXPECT_EQ(ja, jb);
+  expect_result(json_lines(c.out).at(0), 0, 2);
 }
 
 TEST(CliGood, RelocateFromPathsWithSpaces) {

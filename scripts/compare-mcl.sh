@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Search-based relocation against the Monte Carlo localization baseline on the shipped drives:
+# `echoloc evaluate` with --method search and --method mcl (fixed sizes, and KLD-sampling) on
+# windows of W frames, then one Markdown table of top-1 success and CPU time (process CPU, all
+# threads; per-map precomputation excluded for both). The raw JSON lines go to build/compare-mcl.jsonl.
+#   bash scripts/compare-mcl.sh                         # the full matrix (about an hour on 2 cores)
+#   ENVS="building1" WINDOWS="20" bash scripts/compare-mcl.sh
+# ENVS, WINDOWS, PARTICLES and KLD_PARTICLES (empty: no KLD runs) override the matrix;
+# ECHOLOC=path picks the executable (default build/bin/echoloc).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${ECHOLOC:-build/bin/echoloc}
+envs=${ENVS:-"building1 building5 infinite_corridor"}
+windows=${WINDOWS:-"1 10 20 40"}
+particles=${PARTICLES:-"1000 10000 50000"}
+kld=${KLD_PARTICLES-"50000"}
+out=${OUT:-build/compare-mcl.jsonl}
+mkdir -p "$(dirname "$out")"
+: > "$out"
+for env in $envs; do
+  map=maps/environments/$env.json
+  log=data/datasets/$env-drive.json
+  case $env in  # about 16 segments per drive
+    building1|building5) stride=25 ;;
+    infinite_corridor) stride=100 ;;
+    *) frames=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['frames']))" "$log")
+       stride=$(( frames / 16 > 1 ? frames / 16 : 1 )) ;;
+  esac
+  for w in $windows; do
+    run() {  # label particles args...
+      local label=$1 n=$2
+      shift 2
+      local r
+      r=$("$bin" evaluate --map "$map" --log "$log" --window "$w" --stride "$stride" --json "$@")
+      echo "{\"env\": \"$env\", \"window\": $w, \"method\": \"$label\", \"particles\": $n, \"r\": $r}" >> "$out"
+    }
+    run search 0
+    for n in $particles; do run mcl "$n" --method mcl --particles "$n"; done
+    if [ "$w" -gt 1 ]; then
+      for n in $kld; do run mcl-kld "$n" --method mcl --particles "$n" --mcl-kld; done
+    fi
+  done
+done
+python3 - "$out" <<'EOF'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+cols = []
+for d in rows:
+    key = (d["method"], d["particles"])
+    if d["method"] != "search" and key not in cols:
+        cols.append(key)
+name = lambda m, n: ("MCL %dk" % (n // 1000) if m == "mcl" else "KLD-MCL <= %dk" % (n // 1000))
+print("| drive | window | search | " + " | ".join(name(*c) for c in cols) + " |")
+print("| --- | --- | --- | " + " | ".join("---" for _ in cols) + " |")
+cell = lambda r: "%d/%d, %.2f s" % (r["top1"], r["segments"], r["total_cpu_ms"] / 1000.0)
+groups = {}
+for d in rows:
+    groups.setdefault((d["env"], d["window"]), {})[(d["method"], d["particles"])] = d["r"]
+for (env, w), g in groups.items():
+    s = g.get(("search", 0))
+    line = "| %s | %d | %s | " % (env, w, cell(s) if s else "-")
+    line += " | ".join(cell(g[c]) if c in g else "-" for c in cols)
+    print(line + " |")
+print("\nEach cell: top-1 successes (within 0.10 m and 5 deg) / segments, total CPU time.")
+EOF
