@@ -86,7 +86,7 @@ void hear(const ScanPoints& laser, const std::vector<ScanCluster>& clusters, con
     } else if (cluster.last - cluster.first + 1 >= c.min_clutter_points &&
                (laser.points[cluster.last] - laser.points[cluster.first]).norm() <= c.clutter_max_size) {
       for (int i = cluster.first; i <= cluster.last; ++i)
-        point_target(PseudoEchoKind::Clutter, laser.points[i], c.clutter_beta, c.max_range);
+        point_target(PseudoEchoKind::Clutter, laser.points[i], c.clutter_beta, std::min(c.max_range, c.clutter_max_range));
     }
   }
 }
@@ -113,7 +113,7 @@ void PseudoSonarConfig::validate() const {
   for (double b : {plane_beta, corner_beta, edge_beta, cylinder_beta, clutter_beta, view_beta})
     require(b > 0.0 && b < std::numbers::pi, "cone widths must be in (0, 180) degrees");
   require(min_range >= 0.0 && max_range > min_range, "0 <= min_range < max_range required");
-  require(edge_max_range > 0.0, "edge_max_range must be > 0");
+  require(edge_max_range > 0.0 && clutter_max_range > 0.0, "edge_max_range and clutter_max_range must be > 0");
   require(min_clutter_points >= 1 && clutter_max_size >= 0.0, "min_clutter_points >= 1 and clutter_max_size >= 0 required");
   require(laser_max_range > 0.0, "laser_max_range must be > 0");
   require(range_sigma >= 0.0 && range_sigma_per_metre >= 0.0, "range noise must be >= 0");

@@ -19,8 +19,9 @@
 //    cylinder_beta/2; range to its surface;
 //  - clutter, a cluster of min_clutter_points or more, at most clutter_max_size across, that
 //    is neither straight nor round (people, chairs, plants): its nearest point within
-//    clutter_beta/2 of the axis. Larger clusters without a straight piece (rough or broken
-//    surfaces) are silent, as the specular model has it.
+//    clutter_beta/2 of the axis, up to clutter_max_range (diffuse echoes are weak, like
+//    edges). Larger clusters without a straight piece (rough or broken surfaces) are silent,
+//    as the specular model has it.
 // The nearest echo in [min_range, max_range] wins (the receiver stops at the first echo); its
 // range gets Gaussian noise of sigma = range_sigma + range_sigma_per_metre * range (the laser's
 // own noise, about 1 cm, is already in it) and is clamped to the limits. Not modelled:
@@ -61,6 +62,7 @@ struct PseudoSonarConfig {
   double edge_max_range = 5.0;   // metres: edges are weak
   int min_clutter_points = 3;    // smaller clusters are laser noise (mixed pixels at depth jumps)
   double clutter_max_size = 0.6; // metres: larger unstructured clusters are silent
+  double clutter_max_range = 5.0; // metres: diffuse echoes are weak
   double min_range = 0.15, max_range = 10.0;  // metres, the sonar's limits
   double laser_max_range = 50.0;  // metres: laser readings at or beyond (or the scan's max) are no return
   double range_sigma = 0.0, range_sigma_per_metre = 0.01;  // added noise, metres and per metre

@@ -44,6 +44,7 @@ int import_command(const std::vector<std::string>& args, Context& ctx) {
       ("cylinder-beta-deg", po::value(&cylinder)->default_value(cylinder), "degrees: ... a pillar")
       ("clutter-beta-deg", po::value(&clutter)->default_value(clutter), "degrees: ... clutter (people, furniture)")
       ("edge-max-range", po::value(&c.edge_max_range)->default_value(c.edge_max_range), "metres: edges are not heard farther")
+      ("clutter-max-range", po::value(&c.clutter_max_range)->default_value(c.clutter_max_range), "metres: clutter is not heard farther")
       ("sigma", po::value(&c.range_sigma)->default_value(c.range_sigma), "metres: added range noise at zero range")
       ("sigma-per-metre", po::value(&c.range_sigma_per_metre)->default_value(c.range_sigma_per_metre), "added range noise growth per metre")
       ("odom-translation-sigma", po::value(&odo.translation_sigma)->default_value(odo.translation_sigma), "odometry: m per sqrt(m) of distance error")

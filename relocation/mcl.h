@@ -6,10 +6,12 @@
 //   particles = M poses uniform over the map's free space, weights equal   // no prior
 //   for each frame k = first .. last:
 //     if k > first: x = sample_motion_model_odometry(x, odom[k-1] -> odom[k])   // Table 5.6
-//     w *= prod_i p(z_i | z*_i(x))          // beam model (Eq. 6.12) per sonar, z* from MclMap
+//     w *= (prod_i p(z_i | z*_i(x)))^e      // beam model (Eq. 6.12) per sonar, z* from MclMap
 //     if N_eff = 1 / sum w^2 < threshold * M: low_variance_sampler           // Table 4.4
 //   solutions = the particle clusters at frame `last`, heaviest first
 //
+// e = likelihood_exponent tempers the product of the ring's 24 correlated beams (1: the
+// independence of Eq. 6.2; measured, 0.25 keeps the filter from collapsing on a wrong place).
 // The expected range z* is the relocator's measurement model (the nearest visible target within
 // the cone, Eq. 3.2 and Sec. 3.1), precomputed per map (relocation/mcl_map.h). With `kld` the
 // sample set is resampled every frame with an adaptive size (KLD-sampling, Table 8.4): samples
