@@ -49,7 +49,7 @@ Pose2 random_free_pose(const FeatureMap& map, std::mt19937_64& rng, double clear
 }
 
 FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double cell, double clearance,
-                   std::size_t max_cells) {
+                   bool inside, std::size_t max_cells) {
   if (!(cell > 0.0) || !(clearance >= 0.0) || box.isEmpty()) throw ConfigError("free_grid: need cell > 0, clearance >= 0 and a box");
   FreeGrid g;
   g.origin = box.min();
@@ -58,10 +58,10 @@ FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double
   g.ny = std::max(1, static_cast<int>(std::ceil(box.sizes().y() / cell)));
   if (double(g.nx) * g.ny > double(max_cells))
     throw ConfigError("free_grid: " + std::to_string(g.nx) + " x " + std::to_string(g.ny) + " cells exceed the limit");
-  g.free.assign(std::size_t(g.nx) * g.ny, 0);
+  g.free.assign(std::size_t(g.nx) * g.ny, inside ? 0 : 1);
   // Parity: a centre is inside when the ray towards +x crosses the walls an odd number of times.
   std::vector<double> xs;
-  for (int j = 0; j < g.ny; ++j) {
+  for (int j = 0; j < g.ny && inside; ++j) {
     const double y = g.centre(0, j).y();
     xs.clear();
     for (const Feature& f : map.features) {

@@ -36,9 +36,11 @@ struct FreeGrid {
   bool at(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny && free[std::size_t(j) * nx + i]; }
 };
 
-// The grid of cells of side `cell` covering `box`. Throws ConfigError for a non-positive cell,
-// a negative clearance or more than `max_cells` cells.
+// The grid of cells of side `cell` covering `box`. With `inside` false the crossing rule is
+// skipped: every cell clear of the walls is free (for maps whose walls do not close, such as
+// maps extracted from scans). Throws ConfigError for a non-positive cell, a negative clearance
+// or more than `max_cells` cells.
 FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double cell, double clearance,
-                   std::size_t max_cells = 200000000);
+                   bool inside = true, std::size_t max_cells = 200000000);
 
 }  // namespace echoloc

@@ -120,6 +120,11 @@ MclResult MonteCarloLocalizer::localize(const SonarLog& log, int first, int last
   if (first < 0 || first > last || last >= frames)
     throw InputError("frames " + std::to_string(first) + ":" + std::to_string(last) + " out of range: log has " +
                      std::to_string(frames) + " frames");
+  for (std::size_t i = 0; i < log.sensors.size(); ++i)
+    if (log.sensors[i].translation().norm() > map_.config().sensor_reach)
+      throw InputError("sensor " + std::to_string(i) + " is " + std::to_string(log.sensors[i].translation().norm()) +
+                       " m from the robot centre, beyond the expected-range table's reach of " +
+                       std::to_string(map_.config().sensor_reach) + " m");
   const MclConfig& c = config_;
   const BeamModel beam = c.beam_model();
   std::seed_seq seeds{static_cast<std::uint32_t>(c.seed), static_cast<std::uint32_t>(c.seed >> 32),

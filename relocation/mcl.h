@@ -90,7 +90,8 @@ class MonteCarloLocalizer {
   MonteCarloLocalizer(const FeatureMap& map, const MclConfig& config);
 
   // Runs the filter over frames first..last of the log with its sensor ring. Throws InputError
-  // for a bad frame range or a frame whose ranges do not match the sensors.
+  // for a bad frame range, a frame whose ranges do not match the sensors, or a sensor farther
+  // from the robot centre than the table's sensor_reach (0.5 m).
   MclResult localize(const SonarLog& log, int first, int last) const;
 
   const MclMap& map() const { return map_; }

@@ -19,6 +19,22 @@ struct Candidate {
   Eigen::Vector2d point;
 };
 
+// The grid's free cells dilated by `reach` cells (a square around each: a superset of the disc),
+// one axis at a time.
+std::vector<std::uint8_t> dilated(const FreeGrid& g, int reach) {
+  auto at = [&](const std::vector<std::uint8_t>& v, int i, int j) {
+    return i >= 0 && j >= 0 && i < g.nx && j < g.ny && v[std::size_t(j) * g.nx + i];
+  };
+  std::vector<std::uint8_t> rows(g.free.size(), 0), out(g.free.size(), 0);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int d = -reach; d <= reach && !rows[std::size_t(j) * g.nx + i]; ++d) rows[std::size_t(j) * g.nx + i] = at(g.free, i + d, j);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      for (int d = -reach; d <= reach && !out[std::size_t(j) * g.nx + i]; ++d) out[std::size_t(j) * g.nx + i] = at(rows, i, j + d);
+  return out;
+}
+
 }  // namespace
 
 double MclMapConfig::cone(TargetType t) const {
@@ -36,28 +52,27 @@ MclMap::MclMap(const FeatureMap& map, const MclMapConfig& config) : config_(conf
     throw ConfigError("mcl: need 0 <= min_range < max_range (finite)");
   if (!(c.cell > 0.0)) throw ConfigError("mcl: the table cell must be positive");
   if (c.heading_bins < 4 || c.heading_bins > 3600) throw ConfigError("mcl: heading bins must be in [4, 3600]");
-  if (!(c.robot_radius >= 0.0)) throw ConfigError("mcl: robot radius must be >= 0");
+  if (!(c.robot_radius >= 0.0) || !(c.sensor_reach >= 0.0)) throw ConfigError("mcl: robot radius and sensor reach must be >= 0");
   if (scene_.targets().size() > std::size_t(kMaxTargets - 1))
     throw ConfigError("mcl: the expected-range table holds at most " + std::to_string(kMaxTargets - 1) + " targets");
 
+  // Free space inside the wall polygons; if the walls do not close (a map extracted from
+  // scans), every cell clear of them.
   const Eigen::AlignedBox2d box = scene_.bounds();
   grid_ = free_grid(map, box, c.cell, c.robot_radius);
-  const FreeGrid inside = c.robot_radius > 0.0 ? free_grid(map, box, c.cell, 0.0) : grid_;
+  if (std::find(grid_.free.begin(), grid_.free.end(), 1) == grid_.free.end())
+    grid_ = free_grid(map, box, c.cell, c.robot_radius, false);
   for (int k = 0; k < static_cast<int>(grid_.free.size()); ++k)
     if (grid_.free[k]) free_list_.push_back(k);
-  if (free_list_.empty()) throw InputError("map '" + map.name + "': no free space (the walls must form closed polygons)");
+  if (free_list_.empty()) throw InputError("map '" + map.name + "': no free space for the robot");
 
-  // A sensor can be in any cell inside the walls, or next to one (its centre may lie just
-  // beyond the wall while the sensor does not).
+  // A sensor is within sensor_reach of a free robot centre: the table covers the free cells
+  // dilated by that much (one more cell for the centre's offset in its cell).
+  const std::vector<std::uint8_t> near = dilated(grid_, static_cast<int>(std::ceil(c.sensor_reach / c.cell)) + 1);
   row_of_cell_.assign(grid_.free.size(), -1);
   int rows = 0;
-  for (int j = 0; j < grid_.ny; ++j)
-    for (int i = 0; i < grid_.nx; ++i) {
-      bool near_inside = false;
-      for (int dj = -1; dj <= 1 && !near_inside; ++dj)
-        for (int di = -1; di <= 1 && !near_inside; ++di) near_inside = inside.at(i + di, j + dj);
-      if (near_inside) row_of_cell_[std::size_t(j) * grid_.nx + i] = rows++;
-    }
+  for (std::size_t k = 0; k < near.size(); ++k)
+    if (near[k]) row_of_cell_[k] = rows++;
   table_.resize(std::size_t(rows) * c.heading_bins);
   for (int cell = 0; cell < static_cast<int>(row_of_cell_.size()); ++cell)
     if (row_of_cell_[cell] >= 0) fill_row(cell, table_.data() + std::size_t(row_of_cell_[cell]) * c.heading_bins);

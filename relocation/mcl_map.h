@@ -3,9 +3,10 @@
 // likelihood costs a table look-up per sonar instead of a ray cast:
 //
 //  - where the robot can be: a grid of cells whose centres keep `robot_radius` from every wall
-//    and cylinder inside the map's closed wall polygons (maps/free_space.h's rule);
-//  - what each sonar would hear: for every cell a sensor can be in (free cells and their
-//    neighbours) and every heading bin, the target of the first echo a sensor at the cell centre
+//    and cylinder inside the map's closed wall polygons (maps/free_space.h's rule; if no cell is
+//    inside, the walls do not close, and every cell of the map's box clear of them is free);
+//  - what each sonar would hear: for every cell a sensor can be in (within sensor_reach of a
+//    free cell) and every heading bin, the target of the first echo a sensor at the cell centre
 //    pointing at the bin centre receives under the relocator's measurement model: the nearest
 //    target whose perpendicular return is within beta/2 of the axis (Eq. 3.2; optionally a cone
 //    per target type, as the simulator's realistic sonar), within the range
@@ -37,6 +38,7 @@ struct MclMapConfig {
   double cell = 0.1;                              // metres: table resolution in x and y
   int heading_bins = 72;                          // table resolution in sensor heading (5 deg)
   double robot_radius = 0.3;                      // metres: a robot centre keeps this clear of walls
+  double sensor_reach = 0.5;                      // metres: the farthest a sensor is from the robot centre
 };
 
 class MclMap {

@@ -83,9 +83,11 @@ def report(context, results):
 
     rets = pick(["BM_Scaling_Returns"])
     if rets:
-        rows = [[p[0].replace("BM_Scaling_Returns", ""), p[1], num(b.get("median_cpu_ms")), num(b.get("p95_cpu_ms"))] for p, b in rets]
+        rows = [[p[0].replace("BM_Scaling_Returns", ""), p[1], num(b.get("returns")), num(b.get("median_cpu_ms")), num(b.get("p95_cpu_ms"))]
+                for p, b in rets]
         out.append("### Cost against sonars per scan\n")
-        out.append(table(["map", "sonars", "median CPU ms", "p95 CPU ms"], rows))
+        out.append("(Scans with fewer returns than N = 6 are answered at once, without a search.)\n")
+        out.append(table(["map", "sonars", "returns (mean)", "median CPU ms", "p95 CPU ms"], rows))
 
     mcl = pick(["BM_Mcl"])
     if mcl:
@@ -101,13 +103,17 @@ def report(context, results):
         out.append(table(["map", "what", "particles", "CPU ms", "MiB", "particle updates / CPU s"], rows))
 
     rest = [(p, b) for p, b in results if id(b) not in used]
+    standard = {"name", "family_index", "per_family_instance_index", "run_name", "run_type", "repetitions",
+                "repetition_index", "threads", "iterations", "real_time", "cpu_time", "time_unit", "label",
+                "error_occurred", "error_message", "aggregate_name", "aggregate_unit"}
     if rest:
-        rows = [["/".join(p), num(b.get("real_time")), b.get("time_unit", "")] +
-                ["%s=%s" % (k, num(v, 2)) for k, v in sorted(b.items()) if k.endswith(("_ms", "_MB", "_MiB"))] for p, b in rest]
+        rows = [["/".join(p), num(b.get("real_time")), num(b.get("cpu_time")), b.get("time_unit", "")] +
+                ["%s=%s" % (k, num(v, 2)) for k, v in sorted(b.items()) if k not in standard and isinstance(v, (int, float))]
+                for p, b in rest]
         width = max(len(r) for r in rows)
         rows = [r + [""] * (width - len(r)) for r in rows]
         out.append("### Other benchmarks\n")
-        out.append(table(["benchmark", "time", "unit"] + ["counter"] * (width - 3), rows))
+        out.append(table(["benchmark", "wall", "CPU (main thread)", "unit"] + ["counter"] * (width - 4), rows))
     return "\n".join(out)
 
 

@@ -35,11 +35,12 @@ for name in "${names[@]}"; do
   corpus=$work/$name
   mkdir -p "$corpus"
   seeds "$name" | while read -r f; do cp "$f" "$corpus/"; done
-  dict=()
-  [ -f "tests/fuzz/$name.dict" ] && dict=(-dict="tests/fuzz/$name.dict")
+  options=()
+  [ -f "tests/fuzz/$name.dict" ] && options=(-dict="tests/fuzz/$name.dict")
+  [ "$name" = relocate_scan ] && options=(-max_len=512)  # 3 frames of 48 sonars: 299 bytes
   log=$build/findings/$name.log
   status=0
-  "$build/bin/fuzz_$name" "$corpus" "${dict[@]}" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
+  "$build/bin/fuzz_$name" "$corpus" "${options[@]}" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$build/findings/$name-" > "$log" 2>&1 || status=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   echo "fuzz_$name: ${runs:-?} executions in ${seconds} s, corpus $(ls "$corpus" | wc -l) inputs, exit $status"

@@ -40,6 +40,9 @@ void relocate(benchmark::State& state, const testing::TestScene& scene, const st
   timings.report(state);
   state.counters["features"] = static_cast<double>(scene.map.features.size());
   state.counters["sonars"] = static_cast<double>(ring.size());
+  double returns = 0;
+  for (const auto& scan : scans) returns += double(scan.size()) / scans.size();
+  state.counters["returns"] = returns;
   state.counters["peak_MiB"] = peak / bench::kMiB;
 }
 

@@ -26,7 +26,7 @@ namespace {
 
 using namespace echoloc;
 
-constexpr double kDeadlineMs = 250.0;
+constexpr double kDeadlineMs = 100.0;  // short: more inputs per second, and many cut short
 
 const Relocator& relocator() {
   static const Relocator r = [] {

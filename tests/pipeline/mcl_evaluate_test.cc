@@ -71,7 +71,8 @@ TEST(EvaluateMcl, BothPrintsTheSearchTheFilterAndTheirRatio) {
 }
 
 TEST(EvaluateMcl, DefaultMethodOutputHasNoMclKeys) {
-  const CliRun r = run(with(kMuseum, {"--window", "1", "--stride", "60", "--json"}));
+  const CliRun r = run({"evaluate", "--map", kRoot + "/maps/environments/museum.json", "--log",
+                        kRoot + "/data/datasets/museum-drive.json", "--stride", "60", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.contains("method"));

@@ -181,6 +181,21 @@ TEST(MclMap, PerTypeConesPickTheNearestVisibleTargetOfEachCone) {
   EXPECT_GT(echoes, 300);
 }
 
+// Walls that do not close (a map extracted from scans): the free space is every cell clear of
+// them, and the table still answers there.
+TEST(MclMap, OpenWallsLeaveTheCellsClearOfThemFree) {
+  FeatureMap open{"open", {{Target::plane(V(0, 0), V(6, 0)), {}}, {Target::plane(V(0, 2), V(6, 2)), {}}}};
+  MclMapConfig c;
+  c.min_range = 0.15;
+  const MclMap table(open, c);
+  EXPECT_TRUE(table.free(V(3.0, 1.0)));
+  EXPECT_FALSE(table.free(V(3.0, 0.1)));  // within robot_radius of a wall
+  const std::optional<double> down = table.expected_range(Pose2{3.0, 1.0, -std::numbers::pi / 2});
+  ASSERT_TRUE(down.has_value());
+  EXPECT_NEAR(*down, 1.0, 1e-9);
+  EXPECT_FALSE(table.expected_range(Pose2{3.0, 1.0, 0.0}).has_value());  // along the walls: no echo
+}
+
 // A drive through the L-shaped room (asymmetric: a pillar and a display case) with the ideal
 // simulator and drifting odometry.
 SonarLog l_room_drive() {
