@@ -48,6 +48,30 @@ Pose2 random_free_pose(const FeatureMap& map, std::mt19937_64& rng, double clear
   throw InputError("map '" + map.name + "': no free space found (the walls must form closed polygons)");
 }
 
+bool walls_closed(const FeatureMap& map, double tolerance) {
+  struct End {
+    Eigen::Vector2d p;
+    std::size_t wall;
+  };
+  std::vector<End> ends;
+  for (std::size_t k = 0; k < map.features.size(); ++k)
+    if (map.features[k].target.type == TargetType::Plane) {
+      ends.push_back({map.features[k].target.a, k});
+      ends.push_back({map.features[k].target.b, k});
+    }
+  if (ends.empty()) return false;
+  std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.p.x() < b.p.x(); });
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    bool met = false;
+    for (std::size_t j = i; j-- > 0 && ends[i].p.x() - ends[j].p.x() <= tolerance && !met;)
+      met = ends[j].wall != ends[i].wall && (ends[j].p - ends[i].p).norm() <= tolerance;
+    for (std::size_t j = i + 1; j < ends.size() && ends[j].p.x() - ends[i].p.x() <= tolerance && !met; ++j)
+      met = ends[j].wall != ends[i].wall && (ends[j].p - ends[i].p).norm() <= tolerance;
+    if (!met) return false;
+  }
+  return true;
+}
+
 FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double cell, double clearance,
                    bool inside, std::size_t max_cells) {
   if (!(cell > 0.0) || !(clearance >= 0.0) || box.isEmpty()) throw ConfigError("free_grid: need cell > 0, clearance >= 0 and a box");

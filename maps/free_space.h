@@ -21,6 +21,11 @@ bool is_free(const FeatureMap& map, const Eigen::Vector2d& p, double clearance);
 Pose2 random_free_pose(const FeatureMap& map, std::mt19937_64& rng, double clearance = 0.45,
                        int attempts = 100000);
 
+// True if every wall's two ends meet another wall's end (within `tolerance`): the walls form
+// closed polygons, and is_free's crossing rule means inside and outside. Maps extracted from
+// scans usually leave gaps.
+bool walls_closed(const FeatureMap& map, double tolerance = 0.01);
+
 // is_free at the centre of every cell of a grid: cell (i, j) is the square of side `cell` at
 // origin + (i, j) * cell, row-major (index j * nx + i). The same rule as is_free, rasterised:
 // crossings are counted once per row, and every wall and cylinder blocks the cells whose centres

@@ -61,34 +61,54 @@ std::vector<double> normalised(const std::vector<double>& log_w) {
 }
 
 // KLD-sampling (Table 8.4): draws from `weights` and moves by `u` until the samples' bins
-// bound the K-L error (and at least `min` samples), at most `max`.
+// bound the K-L error (and at least kld_min_particles samples), at most `particles`. The
+// samples come back ordered by the particle they were drawn from (a counting sort: the same
+// set), so they keep the set's memory order for the table look-ups.
 std::vector<Pose2> kld_sample(const std::vector<Pose2>& particles, const std::vector<double>& weights,
                               const OdometryIncrement& u, const MclConfig& c, std::mt19937_64& rng) {
   std::vector<double> cumulative(weights.size());
   std::partial_sum(weights.begin(), weights.end(), cumulative.begin());
   std::uniform_real_distribution<double> unit(0.0, cumulative.back());
+  auto cell = [](double v, double size) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0x1FFFFF); };
   std::unordered_set<std::uint64_t> bins;
-  std::vector<Pose2> out;
+  std::vector<std::pair<std::size_t, Pose2>> drawn;  // (parent, sample)
   double needed = c.kld_min_particles;
-  while ((out.size() < needed || out.size() < std::size_t(c.kld_min_particles)) && out.size() < std::size_t(c.particles)) {
-    const auto pick = std::upper_bound(cumulative.begin(), cumulative.end(), unit(rng)) - cumulative.begin();
-    const Pose2 x = sample_motion_model_odometry(particles[std::min<std::size_t>(pick, particles.size() - 1)], u, c.motion, rng);
-    out.push_back(x);
-    const auto cell = [](double v, double size) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0x1FFFFF); };
+  while ((drawn.size() < needed || drawn.size() < std::size_t(c.kld_min_particles)) && drawn.size() < std::size_t(c.particles)) {
+    const std::size_t parent = std::min<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), unit(rng)) - cumulative.begin(),
+                                                     particles.size() - 1);
+    const Pose2 x = sample_motion_model_odometry(particles[parent], u, c.motion, rng);
+    drawn.emplace_back(parent, x);
     const std::uint64_t key = cell(x.x, c.kld_bin_xy) << 42 | cell(x.y, c.kld_bin_xy) << 21 | cell(x.theta + std::numbers::pi, c.kld_bin_theta);
     if (bins.insert(key).second && bins.size() > 1) needed = kld_sample_bound(static_cast<int>(bins.size()), c.kld_epsilon, c.kld_z);
   }
+  std::vector<std::size_t> start(particles.size() + 1, 0);
+  for (const auto& d : drawn) ++start[d.first + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<Pose2> out(drawn.size());
+  for (const auto& d : drawn) out[start[d.first]++] = d.second;
   return out;
 }
 
 }  // namespace
 
 BeamModel MclConfig::beam_model() const {
-  return {z_hit, z_short, z_max, z_rand, sigma_hit, sigma_hit_per_metre, lambda_short, min_range, max_range};
+  return {.z_hit = z_hit, .z_short = z_short, .z_max = z_max, .z_rand = z_rand, .sigma_hit = sigma_hit,
+          .sigma_hit_per_metre = sigma_hit_per_metre, .lambda_short = lambda_short, .min_range = min_range, .max_range = max_range};
 }
 
 MclMapConfig MclConfig::map_config() const {
-  return {beta, beta_plane, beta_corner, beta_edge, beta_cylinder, min_range, max_range, table_cell, table_heading_bins, robot_radius};
+  MclMapConfig m;
+  m.beta = beta;
+  m.beta_plane = beta_plane;
+  m.beta_corner = beta_corner;
+  m.beta_edge = beta_edge;
+  m.beta_cylinder = beta_cylinder;
+  m.min_range = min_range;
+  m.max_range = max_range;
+  m.cell = table_cell;
+  m.heading_bins = table_heading_bins;
+  m.robot_radius = robot_radius;
+  return m;
 }
 
 void MclConfig::validate() const {

@@ -52,16 +52,21 @@ MclMap::MclMap(const FeatureMap& map, const MclMapConfig& config) : config_(conf
     throw ConfigError("mcl: need 0 <= min_range < max_range (finite)");
   if (!(c.cell > 0.0)) throw ConfigError("mcl: the table cell must be positive");
   if (c.heading_bins < 4 || c.heading_bins > 3600) throw ConfigError("mcl: heading bins must be in [4, 3600]");
-  if (!(c.robot_radius >= 0.0) || !(c.sensor_reach >= 0.0)) throw ConfigError("mcl: robot radius and sensor reach must be >= 0");
+  if (!(c.robot_radius >= 0.0) || !(c.sensor_reach >= 0.0) || !(c.open_reach >= 0.0))
+    throw ConfigError("mcl: robot radius, sensor reach and open reach must be >= 0");
   if (scene_.targets().size() > std::size_t(kMaxTargets - 1))
     throw ConfigError("mcl: the expected-range table holds at most " + std::to_string(kMaxTargets - 1) + " targets");
 
   // Free space inside the wall polygons; if the walls do not close (a map extracted from
-  // scans), every cell clear of them.
+  // scans), the cells clear of them but within open_reach of one (where a scan saw them from).
   const Eigen::AlignedBox2d box = scene_.bounds();
-  grid_ = free_grid(map, box, c.cell, c.robot_radius);
-  if (std::find(grid_.free.begin(), grid_.free.end(), 1) == grid_.free.end())
+  if (walls_closed(map)) {
+    grid_ = free_grid(map, box, c.cell, c.robot_radius);
+  } else {
     grid_ = free_grid(map, box, c.cell, c.robot_radius, false);
+    const FreeGrid far = free_grid(map, box, c.cell, std::max(c.open_reach, c.robot_radius), false);
+    for (std::size_t k = 0; k < grid_.free.size(); ++k) grid_.free[k] = grid_.free[k] && !far.free[k];
+  }
   for (int k = 0; k < static_cast<int>(grid_.free.size()); ++k)
     if (grid_.free[k]) free_list_.push_back(k);
   if (free_list_.empty()) throw InputError("map '" + map.name + "': no free space for the robot");

@@ -3,8 +3,9 @@
 // likelihood costs a table look-up per sonar instead of a ray cast:
 //
 //  - where the robot can be: a grid of cells whose centres keep `robot_radius` from every wall
-//    and cylinder inside the map's closed wall polygons (maps/free_space.h's rule; if no cell is
-//    inside, the walls do not close, and every cell of the map's box clear of them is free);
+//    and cylinder inside the map's closed wall polygons (maps/free_space.h's rule; if the walls
+//    do not close, as in a map extracted from scans, the free cells are those clear of the walls
+//    but within open_reach of one);
 //  - what each sonar would hear: for every cell a sensor can be in (within sensor_reach of a
 //    free cell) and every heading bin, the target of the first echo a sensor at the cell centre
 //    pointing at the bin centre receives under the relocator's measurement model: the nearest
@@ -39,6 +40,7 @@ struct MclMapConfig {
   int heading_bins = 72;                          // table resolution in sensor heading (5 deg)
   double robot_radius = 0.3;                      // metres: a robot centre keeps this clear of walls
   double sensor_reach = 0.5;                      // metres: the farthest a sensor is from the robot centre
+  double open_reach = 2.5;                        // metres: free space near the walls of an open map
 };
 
 class MclMap {

@@ -84,8 +84,7 @@ TEST(PseudoSonar, ACornerIsHeardWhereItsWallsAreNot) {
   EXPECT_LT((e.point - V(3, 1)).norm(), 0.02);
 }
 
-// Disabled: fails on main (free wall ends, issue 8 work in progress); see the session note.
-TEST(PseudoSonar, DISABLED_AFreeWallEndIsAWeakEdge) {
+TEST(PseudoSonar, AFreeWallEndIsAWeakEdge) {
   // A wall ends at (2, 1) with nothing behind it: an edge, heard in its narrow cone...
   const std::vector<Target> wall{Target::plane(V(-5, 1), V(2, 1))};
   const PseudoEcho e = echo(wall, {0, 0, std::atan2(1.0, 2.0)});

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "geometry/distances.h"
 #include "geometry/errors.h"
 #include "support/scenes.h"
 
@@ -25,6 +28,29 @@ TEST(FreeGrid, AgreesWithIsFreeAtEveryCellCentre) {
   }
   EXPECT_FALSE(free_grid(testing::l_room().map, Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), 0.1, 0.0).at(-1, 0));
   EXPECT_THROW(free_grid(testing::l_room().map, Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), 0.0, 0.0), ConfigError);
+}
+
+TEST(FreeGrid, ClosedWallsAreToldFromOpenOnes) {
+  EXPECT_TRUE(walls_closed(testing::l_room().map));
+  EXPECT_TRUE(walls_closed(testing::corridor(20.0).map));
+  FeatureMap open = testing::l_room().map;
+  for (auto it = open.features.begin(); it != open.features.end(); ++it)
+    if (it->target.type == TargetType::Plane) {
+      open.features.erase(it);  // one wall gone: two ends meet nothing
+      break;
+    }
+  EXPECT_FALSE(walls_closed(open));
+  // Without the crossing rule every cell clear of the walls is free, inside or out.
+  const FreeGrid g = free_grid(open, make_scene(open).bounds(), 0.1, 0.3, false);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      double nearest = 1e9;
+      for (const Feature& f : open.features)
+        if (f.target.occludes()) nearest = std::min(nearest, f.target.type == TargetType::Plane
+                                                                 ? point_segment_distance(g.centre(i, j), f.target.a, f.target.b)
+                                                                 : (g.centre(i, j) - f.target.a).norm() - f.target.radius);
+      ASSERT_EQ(g.at(i, j), nearest >= 0.3) << i << " " << j;
+    }
 }
 
 }  // namespace

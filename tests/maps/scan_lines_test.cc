@@ -81,8 +81,7 @@ TEST(SegmentScan, AConvexCornerIsNotConcave) {
   EXPECT_LT((clusters[0].vertices[0].point - V(3, 0)).norm(), 0.02);
 }
 
-// Disabled: fails on main (free wall ends, issue 8 work in progress); see the session note.
-TEST(SegmentScan, DISABLED_AWallEndingBeforeNothingHasAFreeEndThere) {
+TEST(SegmentScan, AWallEndingBeforeNothingHasAFreeEndThere) {
   // The wall y = 2 ends at x = 3; beyond it the beams return nothing.
   const std::vector<Target> world{Target::plane(V(-3, 2), V(3, 2))};
   const auto clusters = segment_scan(scan_of(world, {0, 0, 0}));

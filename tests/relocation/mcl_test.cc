@@ -181,15 +181,18 @@ TEST(MclMap, PerTypeConesPickTheNearestVisibleTargetOfEachCone) {
   EXPECT_GT(echoes, 300);
 }
 
-// Walls that do not close (a map extracted from scans): the free space is every cell clear of
-// them, and the table still answers there.
+// Walls that do not close (a map extracted from scans): the free space is the cells clear of
+// them and near one, and the table answers there.
 TEST(MclMap, OpenWallsLeaveTheCellsClearOfThemFree) {
-  FeatureMap open{"open", {{Target::plane(V(0, 0), V(6, 0)), {}}, {Target::plane(V(0, 2), V(6, 2)), {}}}};
+  FeatureMap open{"open", {{Target::plane(V(0, 0), V(6, 0)), {}}, {Target::plane(V(0, 2), V(6, 2)), {}},
+                           {Target::plane(V(0, -6), V(6, -6)), {}}}};
   MclMapConfig c;
   c.min_range = 0.15;
   const MclMap table(open, c);
   EXPECT_TRUE(table.free(V(3.0, 1.0)));
-  EXPECT_FALSE(table.free(V(3.0, 0.1)));  // within robot_radius of a wall
+  EXPECT_FALSE(table.free(V(3.0, 0.1)));   // within robot_radius of a wall
+  EXPECT_TRUE(table.free(V(3.0, -1.0)));   // behind a wall: an open map has no inside
+  EXPECT_FALSE(table.free(V(3.0, -3.0)));  // beyond open_reach of every wall
   const std::optional<double> down = table.expected_range(Pose2{3.0, 1.0, -std::numbers::pi / 2});
   ASSERT_TRUE(down.has_value());
   EXPECT_NEAR(*down, 1.0, 1e-9);

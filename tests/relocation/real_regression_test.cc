@@ -62,7 +62,7 @@ struct Floor {
   double scan_top3;
   int window, window_stride;         // segments searched with every return
   double window_top1;
-  double window_median_error;        // metres, top-1
+  double window_median_error;        // metres, top-1 (0: not checked)
 };
 
 class RealRegression : public ::testing::TestWithParam<Floor> {};
@@ -85,14 +85,22 @@ TEST_P(RealRegression, SegmentsStayAboveTheirFloor) {
   const EvaluationSummary s = run(load(f.name), f.window, f.window_stride);
   ASSERT_GE(s.segments, 9);
   EXPECT_GE(double(s.top1) / s.segments, f.window_top1) << f.name << ": top-1 " << s.top1 << "/" << s.segments;
-  EXPECT_LT(s.median_position_error, f.window_median_error) << f.name;
+  if (f.window_median_error > 0.0) {
+    EXPECT_LT(s.median_position_error, f.window_median_error) << f.name;
+  }
   EXPECT_EQ(s.incomplete, 0);
 }
 
-// Measured 2026-12-14 (see the README's real-data section): TBD.
+// Measured 2026-12-14 (the README's real-data section has the full tables):
+//   csail: 65.7 % of 2839 returns explained at the truth; single scans (every 4th) top-3
+//     9/102; windows of 5 (stride 40, every return searched) top-1 8/11, median error 0.035 m.
+//   infinite_corridor: 45.1 % of 6678 returns explained; single scans (every 20th) top-3 2/98
+//     (a straight corridor leaves the front sonars nothing to hear: 79 of 98 scans have fewer
+//     than N = 6 returns); windows of 10 (stride 160) top-1 3/13, most others the right heading
+//     at a look-alike place along the corridor (median top-1 error 1.2 m).
 INSTANTIATE_TEST_SUITE_P(Radish, RealRegression,
-                         ::testing::Values(Floor{"csail", 0.0, 4, 0.0, 5, 40, 0.0, 100.0},
-                                           Floor{"infinite_corridor", 0.0, 20, 0.0, 10, 160, 0.0, 100.0}),
+                         ::testing::Values(Floor{"csail", 0.63, 4, 0.065, 5, 40, 0.54, 0.10},
+                                           Floor{"infinite_corridor", 0.43, 20, 0.01, 10, 160, 0.15, 0.0}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
