@@ -1,6 +1,8 @@
 #include "pipeline/options.h"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <numbers>
 
 #include "geometry/errors.h"
@@ -48,6 +50,12 @@ RelocationConfig RelocationOptions::config(const po::variables_map& vm, const So
   else throw ConfigError("--loss must be none, huber or cauchy, not '" + loss_ + "'");
   c.min_range = vm.count("min-range") ? vm["min-range"].as<double>() : log.min_range;
   c.max_range = vm.count("max-range") ? vm["max-range"].as<double>() : log.max_range;
+  // The pairing index must reach across the log's own ring, whatever the robot's size.
+  double spread = 0.0;
+  for (const Pose2& a : log.sensors)
+    for (const Pose2& b : log.sensors) spread = std::max(spread, std::hypot(a.x - b.x, a.y - b.y));
+  if (spread > 100.0) throw InputError("the log's sensors are " + std::to_string(spread) + " m apart; at most 100 m is supported");
+  c.max_sensor_spacing = std::max(c.max_sensor_spacing, spread);
   c.validate();
   return c;
 }

@@ -18,6 +18,10 @@ struct RelocationConfig {
   double cluster_theta = 10.0 * kDeg;  // theta_e (step 5)
   double min_range = 0.0;              // metres; the CLI takes both limits from the log
   double max_range = 10.0;             // metres
+  // The farthest apart two sensors of one frame may be (metres; a ring of radius 0.5 m: 1 m).
+  // It bounds how far apart two targets of one generating pairing can be, which sizes the
+  // per-map pairing index; relocate() throws InputError for a frame whose sensors are wider.
+  double max_sensor_spacing = 1.0;
 
   // Step 4, least squares (relocation/refine.h). A range R weighs 1 / (range_sigma +
   // range_sigma_per_metre * R) (Polaroid sonar: about 1 cm plus 1 % of range, the speed of

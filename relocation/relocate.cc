@@ -9,16 +9,13 @@
 #include <thread>
 #include <unordered_set>
 
+#include "geometry/errors.h"
 #include "relocation/cluster.h"
 #include "relocation/matching.h"
 #include "relocation/refine.h"
 
 namespace echoloc {
 namespace {
-
-// Generating pairs come from one frame, whose sensors are at most this far apart (a ring of
-// radius 0.5 m). The per-map neighbour lists rely on it.
-constexpr double kMaxSensorSpacing = 1.0;
 
 // Returns beyond the pigeonhole bound still used to generate poses (see relocate()).
 constexpr std::size_t kSpareGenerators = 2;
@@ -84,29 +81,34 @@ std::uint64_t assignment_key(std::vector<Match> matches) {
 Relocator::Relocator(Scene scene, const RelocationConfig& config)
     : scene_(std::move(scene)), config_(config), faces_(make_faces(scene_)) {
   config_.validate();
-  // Two returns of one scan are at most 2 max_range + spacing apart: only faces that close can
-  // be paired (the distance binary constraint, precomputed per map).
-  const double reach = 2.0 * config_.max_range + kMaxSensorSpacing + 2.0 * config_.range_tolerance;
-  std::vector<std::vector<int>> faces_of(scene_.targets().size());
-  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) faces_of[faces_[f].target].push_back(f);
+  // Two returns of one frame are at most 2 max_range + sensor spacing apart: only faces that
+  // close can be paired (the distance binary constraint, precomputed per map).
+  reach_ = 2.0 * config_.max_range + config_.max_sensor_spacing + 2.0 * config_.range_tolerance;
+  faces_of_.resize(scene_.targets().size());
+  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) faces_of_[faces_[f].target].push_back(f);
   neighbours_.resize(faces_.size());
-  std::vector<int> near;
-  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) {
+  built_ = std::make_unique<std::once_flag[]>(faces_.size());
+}
+
+const Relocator::Neighbours& Relocator::neighbours(int f) const {
+  std::call_once(built_[f], [&] {
     const Target& t = scene_.targets()[faces_[f].target];
     Eigen::AlignedBox2d box(t.a);
     box.extend(t.type == TargetType::Plane ? t.b : t.a);
-    box.min().array() -= reach + t.radius;
-    box.max().array() += reach + t.radius;
-    near.clear();
+    box.min().array() -= reach_ + t.radius;
+    box.max().array() += reach_ + t.radius;
+    std::vector<int> near;
     scene_.query(box, near);
+    Neighbours& list = neighbours_[f];
     for (int target : near)
-      for (int g : faces_of[target]) {
+      for (int g : faces_of_[target]) {
         if (g == f && faces_[f].is_plane()) continue;  // one face twice: parallel lines, no pose
         const double d = face_distance(faces_[f], faces_[g]);
-        if (d <= reach) neighbours_[f].emplace_back(static_cast<float>(d), g);
+        if (d <= reach_) list.emplace_back(static_cast<float>(d), g);
       }
-    std::sort(neighbours_[f].begin(), neighbours_[f].end());
-  }
+    std::sort(list.begin(), list.end());
+  });
+  return neighbours_[f];
 }
 
 // The state of one search: the echoes, the running solution set of Algorithm 1 and the
@@ -214,6 +216,12 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
   //    m - N + 2 returns of each frame (plus spares, against ill-conditioned pairs) suffice;
   //  - a solution not found in the k frames searched has at most one match in each, so at most
   //    k + (returns in the frames left) matches: once that is below N, the search is over.
+  for (const std::vector<Echo>& frame : frames)
+    for (std::size_t i = 0; i < frame.size(); ++i)
+      for (std::size_t j = i + 1; j < frame.size(); ++j)
+        if (const double d = (frame[i].s - frame[j].s).norm(); d > config_.max_sensor_spacing + 1e-9)
+          throw InputError("two sensors of one frame are " + std::to_string(d) + " m apart, more than max_sensor_spacing (" +
+                           std::to_string(config_.max_sensor_spacing) + " m)");
   std::size_t unsearched = echoes.size();
   long long since_clock = 0;
   for (std::size_t k = 0; k < frames.size() && result.complete; ++k) {
@@ -230,7 +238,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
         const Echo& e2 = frame[j];
         const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
         for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
-          for (const auto& [distance, q] : neighbours_[p]) {
+          const Neighbours& near = neighbours(p);
+          for (const auto& [distance, q] : near) {
             if (distance > reach) break;
             ++result.stats.pairings;
             if (!binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
@@ -239,7 +248,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
             const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
             for (int t = 0; t < n; ++t) search.test_trial(trials[t], e1, faces_[p], e2, faces_[q]);
           }
-          if (config_.deadline_ms > 0.0 && (since_clock += neighbours_[p].size()) > 4096) {
+          if (config_.deadline_ms > 0.0 && (since_clock += near.size()) > 4096) {
             since_clock = 0;
             const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
             if (ms > config_.deadline_ms) result.complete = false;

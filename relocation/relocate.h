@@ -14,6 +14,8 @@
 // robot frame at the time of the last frame. A single scan and a segment of frames carried
 // together by odometry are searched by the same code; in a segment, the two returns of a
 // generating pairing come from one frame and all observations are matched.
+#include <memory>
+#include <mutex>
 #include <span>
 #include <utility>
 #include <vector>
@@ -27,7 +29,10 @@
 namespace echoloc {
 
 // Holds a map's scene and per-map indexes (target faces, each face's neighbours sorted by
-// distance). Build once, relocate many times; relocate() is const and thread-safe.
+// distance). Build once, relocate many times; relocate() is const and thread-safe. A face's
+// neighbour list is built the first time a search needs it and kept for later relocations, so
+// building the index is part of the search the deadline bounds (a 5000-wall map costs seconds
+// to index in full) and a map pays only for the places its scans could be.
 class Relocator {
  public:
   // Throws ConfigError for an invalid config.
@@ -49,11 +54,19 @@ class Relocator {
  private:
   struct Search;
 
+  using Neighbours = std::vector<std::pair<float, int>>;  // float: half the memory
+
+  // Face f's neighbours, built on first use (thread-safe).
+  const Neighbours& neighbours(int f) const;
+
   Scene scene_;
   RelocationConfig config_;
   std::vector<Face> faces_;
-  // neighbours_[f]: (distance between shapes, face) for faces within reach, nearest first.
-  std::vector<std::vector<std::pair<float, int>>> neighbours_;  // float: half the memory
+  std::vector<std::vector<int>> faces_of_;  // faces_of_[target]: that target's faces
+  double reach_ = 0.0;                      // the farthest apart two targets of a pairing can be
+  // neighbours_[f]: (distance between shapes, face) for faces within reach_, nearest first.
+  mutable std::vector<Neighbours> neighbours_;
+  mutable std::unique_ptr<std::once_flag[]> built_;
 };
 
 }  // namespace echoloc

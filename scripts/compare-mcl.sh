@@ -5,12 +5,13 @@
 # threads; per-map precomputation excluded for both). The raw JSON lines go to build/compare-mcl.jsonl.
 #   bash scripts/compare-mcl.sh                         # the full matrix (about an hour on 2 cores)
 #   ENVS="building1" WINDOWS="20" bash scripts/compare-mcl.sh
+#   ENVS="infinite_corridor_real csail_real" bash scripts/compare-mcl.sh   # the real logs
 # ENVS, WINDOWS, PARTICLES and KLD_PARTICLES (empty: no KLD runs) override the matrix;
 # ECHOLOC=path picks the executable (default build/bin/echoloc).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${ECHOLOC:-build/bin/echoloc}
-envs=${ENVS:-"building1 building5 infinite_corridor"}
+envs=${ENVS:-"building1 building5 infinite_corridor infinite_corridor_real"}
 windows=${WINDOWS:-"1 10 20 40"}
 particles=${PARTICLES:-"1000 10000 50000"}
 kld=${KLD_PARTICLES-"50000"}
@@ -18,8 +19,10 @@ out=${OUT:-build/compare-mcl.jsonl}
 mkdir -p "$(dirname "$out")"
 : > "$out"
 for env in $envs; do
-  map=maps/environments/$env.json
-  log=data/datasets/$env-drive.json
+  case $env in
+    *_real) map=maps/real/$env.json log=data/real/${env%_real}-sonar.json ;;  # real laser logs, pseudo-sonar
+    *) map=maps/environments/$env.json log=data/datasets/$env-drive.json ;;
+  esac
   case $env in  # about 16 segments per drive
     building1|building5) stride=25 ;;
     infinite_corridor) stride=100 ;;

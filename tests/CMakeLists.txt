@@ -5,19 +5,23 @@ find_package(PNG REQUIRED)  # the HTML report test decodes a Chromium screenshot
 
 set(ECHOLOC_TEST_DATA ${PROJECT_SOURCE_DIR}/tests/data)
 
+# Test scenes, simulated laser, bad inputs, subprocesses: compiled once for every suite.
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
+add_library(echoloc_test_support STATIC ${support_sources})
+target_include_directories(echoloc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(echoloc_test_support PUBLIC echoloc_pipeline GTest::gtest nlohmann_json::nlohmann_json)
+target_compile_definitions(echoloc_test_support PUBLIC ECHOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+echoloc_warnings(echoloc_test_support)
+
 foreach(folder geometry maps data relocation local_mapping pipeline)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   if(NOT test_sources)
     continue()
   endif()
-  add_executable(${folder}_tests ${test_sources} ${support_sources})
-  target_include_directories(${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${folder}_tests PRIVATE echoloc_pipeline GTest::gtest_main GTest::gmock
-                        nlohmann_json::nlohmann_json Ceres::ceres PNG::PNG)
-  target_compile_definitions(${folder}_tests PRIVATE
-    ECHOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ECHOLOC_BINARY="$<TARGET_FILE:echoloc>")
+  add_executable(${folder}_tests ${test_sources})
+  target_link_libraries(${folder}_tests PRIVATE echoloc_test_support GTest::gtest_main GTest::gmock
+                        Ceres::ceres PNG::PNG)
+  target_compile_definitions(${folder}_tests PRIVATE ECHOLOC_BINARY="$<TARGET_FILE:echoloc>")
   echoloc_warnings(${folder}_tests)
   add_dependencies(${folder}_tests echoloc)
   gtest_discover_tests(${folder}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})

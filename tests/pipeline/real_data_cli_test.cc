@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <pugixml.hpp>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,8 @@ void expect_failure(const ProcessOutcome& r, int code, const std::string& mentio
 TEST(MapExtractCli, BuildsAMapFromACarmenLog) {
   const std::string map = scratch("csail map.json").string(), svg = scratch("csail.svg").string();
   const ProcessOutcome r =
-      run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", map, "--svg", svg, "--min-scans", "2"});
+      run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", map, "--svg", svg, "--min-scans", "2",
+           "--name", "csail <sample> & \"co\""});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_EQ(r.err, "") << r;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -62,11 +64,20 @@ TEST(MapExtractCli, BuildsAMapFromACarmenLog) {
   EXPECT_LE(j["explained"].get<double>(), 1.0);
   const FeatureMap m = read_map(map);
   EXPECT_EQ(int(m.features.size()), j["features"].get<int>());
-  EXPECT_EQ(m.name, "csail-sample.log");
-  std::ifstream in(svg);
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  EXPECT_EQ(text.rfind("<svg", 0), 0u);
-  EXPECT_NE(text.find("</svg>"), std::string::npos);
+  EXPECT_EQ(m.name, "csail <sample> & \"co\"");
+  // The picture is well-formed XML whatever the map's name: one line per wall, one dot per
+  // corner, edge or cylinder, the name in its title.
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_file(svg.c_str())) << svg;
+  const pugi::xml_node root = doc.child("svg");
+  EXPECT_EQ(std::string(root.child_value("title")).rfind(m.name + ":", 0), 0u) << root.child_value("title");
+  int lines = 0, circles = 0;
+  for (const pugi::xml_node n : root.children()) {
+    lines += std::string(n.name()) == "line";
+    circles += std::string(n.name()) == "circle";
+  }
+  EXPECT_EQ(lines, j["planes"].get<int>());
+  EXPECT_EQ(circles, j["corners"].get<int>() + j["edges"].get<int>() + j["cylinders"].get<int>());
 }
 
 TEST(MapExtractCli, UsesEveryNthScanAndTheGivenName) {

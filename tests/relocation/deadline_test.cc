@@ -2,8 +2,8 @@
 // walls, 48 sonars, every range equal, a map of parallel walls) relocate() returns within the
 // deadline plus a margin, and a result cut short is marked incomplete only once the deadline has
 // passed, with well-formed solutions. The margin is generous (noisy machines, sanitizer builds):
-// a 300 ms deadline must return within 1.3 s. The per-map indexes built by the Relocator
-// constructor are outside the deadline; tests/bench/adversarial_bench.cc measures them.
+// a 300 ms deadline must return within 1.3 s. The time and memory counted include building the
+// Relocator: its per-map index grows as the search needs it, inside the deadline.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -34,17 +34,17 @@ RelocationConfig bounded() {
   return c;
 }
 
-// One Relocator per adversarial map, built once for all tests (5000 walls take seconds).
-const Relocator& relocator(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<Relocator>> built;
-  auto& r = built[name];
-  if (!r) {
+// The scene of each adversarial map, made once for all tests.
+const Scene& scene(const std::string& name) {
+  static std::map<std::string, Scene> made;
+  auto it = made.find(name);
+  if (it == made.end()) {
     const FeatureMap map = name == "random walls" ? testing::random_walls(5000)
                            : name == "parallel walls" ? testing::parallel_walls()
                                                       : testing::corridor(60.0).map;
-    r = std::make_unique<Relocator>(make_scene(map), bounded());
+    it = made.emplace(name, make_scene(map)).first;
   }
-  return *r;
+  return it->second;
 }
 
 long max_rss_kb() {
@@ -62,12 +62,13 @@ long rss_kb() {
   return resident * (::sysconf(_SC_PAGESIZE) / 1024);
 }
 
-// relocate() returns within the deadline plus the margin; an incomplete result means the
-// deadline passed; solutions are well-formed; the search's memory stays bounded.
-void expect_bounded(const Relocator& r, const std::vector<Observation>& obs) {
+// A Relocator built and relocate() run within the deadline plus the margin; an incomplete
+// result means the deadline passed; solutions are well-formed; memory stays bounded.
+void expect_bounded(const std::string& map, const std::vector<Observation>& obs) {
   // The peak over the memory in use before: the search's own peak if it sets a new high.
   const long rss_before = rss_kb();
   const auto started = std::chrono::steady_clock::now();
+  const Relocator r(scene(map), bounded());
   const RelocationResult result = r.relocate(obs);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   const double grown_mb = std::max(0L, max_rss_kb() - rss_before) / 1024.0;
@@ -90,19 +91,19 @@ void expect_bounded(const Relocator& r, const std::vector<Observation>& obs) {
 const std::vector<Pose2> kRing48 = uniform_ring(48, 0.3);
 
 TEST(Deadline, FiveThousandWallsRandomRanges) {
-  expect_bounded(relocator("random walls"), testing::random_ranges(ring_b21(), 0.5, 8.0, 1));
+  expect_bounded("random walls", testing::random_ranges(ring_b21(), 0.5, 8.0, 1));
 }
 
 TEST(Deadline, FiveThousandWalls48SonarsEveryRangeEqual) {
-  expect_bounded(relocator("random walls"), testing::equal_ranges(kRing48, 2.0));
+  expect_bounded("random walls", testing::equal_ranges(kRing48, 2.0));
 }
 
 TEST(Deadline, ParallelWalls48SonarsEveryRangeEqual) {
-  expect_bounded(relocator("parallel walls"), testing::equal_ranges(kRing48, 1.0));
+  expect_bounded("parallel walls", testing::equal_ranges(kRing48, 1.0));
 }
 
 TEST(Deadline, ParallelWallsSimulatedScan) {
-  expect_bounded(relocator("parallel walls"), testing::simulated_scan(testing::parallel_walls(), kRing48, 2));
+  expect_bounded("parallel walls", testing::simulated_scan(testing::parallel_walls(), kRing48, 2));
 }
 
 // Five frames of 48 equal returns, as a segment standing still.
@@ -113,11 +114,11 @@ TEST(Deadline, ParallelWallsSegmentOfEqualScans) {
       o.frame = frame;
       obs.push_back(o);
     }
-  expect_bounded(relocator("parallel walls"), obs);
+  expect_bounded("parallel walls", obs);
 }
 
 TEST(Deadline, Corridor48SonarsEveryRangeEqual) {
-  expect_bounded(relocator("corridor"), testing::equal_ranges(kRing48, 1.1));
+  expect_bounded("corridor", testing::equal_ranges(kRing48, 1.1));
 }
 
 // A deadline that is not reached changes nothing: same solutions as without one.

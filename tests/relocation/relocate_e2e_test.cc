@@ -9,6 +9,7 @@
 #include "data/observations.h"
 #include "data/rings.h"
 #include "data/simulator.h"
+#include "geometry/errors.h"
 #include "relocation/relocate.h"
 #include "support/scenes.h"
 
@@ -83,6 +84,29 @@ TEST(RelocateEndToEnd, RectangleReturnsTruthAndItsTwin) {
   int both = 0;
   const Outcome o = run(testing::rectangle_room(w, h), 50, 13, +twin, &both);
   EXPECT_GE(both, 48) << "truth and twin both in " << both << "/" << o.trials << " (truth in " << o.any << ")";
+}
+
+// A wide robot (16 sonars on a ring of radius 1 m, up to 2 m apart): the pairing index must
+// reach across its ring. With the default max_sensor_spacing (1 m) relocate() refuses the scan
+// rather than miss pairings; sized for the ring, it finds the truth.
+TEST(RelocateEndToEnd, AWideRingNeedsAndGetsAWiderPairingIndex) {
+  const testing::TestScene scene = testing::gallery();
+  const Scene s = make_scene(scene.map);
+  const std::vector<Pose2> ring = uniform_ring(16, 1.0);
+  RelocationConfig wide;
+  wide.max_sensor_spacing = 2.0;
+  const Relocator narrow_relocator(s, RelocationConfig{}), wide_relocator(s, wide);
+  std::mt19937_64 rng(21);
+  int top1 = 0, trials = 0;
+  for (; trials < 20; ++trials) {
+    const Pose2 truth = testing::random_pose(scene, rng, 1.3);
+    const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig{}, rng));
+    ASSERT_GE(obs.size(), 6u);
+    EXPECT_THROW(narrow_relocator.relocate(obs), InputError);
+    const RelocationResult r = wide_relocator.relocate(obs);
+    top1 += !r.solutions.empty() && near_pose(r.solutions[0].pose, truth, 0.10, 5 * kDeg);
+  }
+  EXPECT_GE(top1, 18) << "top-1 " << top1 << "/" << trials;
 }
 
 }  // namespace
