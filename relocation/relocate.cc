@@ -111,6 +111,10 @@ const Relocator::Neighbours& Relocator::neighbours(int f) const {
   return neighbours_[f];
 }
 
+void Relocator::build_index() const {
+  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) neighbours(f);
+}
+
 // The state of one search: the echoes, the running solution set of Algorithm 1 and the
 // refinements done so far.
 struct Relocator::Search {

@@ -48,6 +48,10 @@ class Relocator {
   RelocationResult verify(std::span<const Observation> observations, std::span<const Pose2> poses,
                           double heading_tolerance) const;
 
+  // Builds the whole pairing index now rather than as searches need it: for a long-lived
+  // relocator that wants no first-search latency, and for measuring what the index costs.
+  void build_index() const;
+
   const Scene& scene() const { return scene_; }
   const RelocationConfig& config() const { return config_; }
 

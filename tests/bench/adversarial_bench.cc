@@ -36,7 +36,11 @@ RelocationConfig bounded() {
 
 void Adversarial_Construct(benchmark::State& state, const std::string& name) {
   const FeatureMap map = adversarial_map(name);
-  for (auto _ : state) benchmark::DoNotOptimize(Relocator(make_scene(map), bounded()));
+  for (auto _ : state) {
+    const Relocator r(make_scene(map), bounded());
+    r.build_index();  // in full: a search builds only what it reaches before its deadline
+    benchmark::DoNotOptimize(r);
+  }
   state.counters["features"] = static_cast<double>(map.features.size());
   state.counters["peak_rss_mb"] = max_rss_mb();
 }

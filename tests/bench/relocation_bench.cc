@@ -29,6 +29,7 @@ void relocate_scans(benchmark::State& state, const FeatureMap& map, const DrawPo
   const std::size_t before = bench::heap_bytes();
   const auto built = bench::Timings::now();
   const Relocator relocator(scene, RelocationConfig{});
+  relocator.build_index();
   const double build_ms = bench::cpu_ms_since(built);
   const double index_mib = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(2024);

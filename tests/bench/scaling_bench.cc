@@ -23,6 +23,7 @@ void relocate(benchmark::State& state, const testing::TestScene& scene, const st
   const std::size_t before = bench::heap_bytes();
   const auto built = bench::Timings::now();
   const Relocator relocator(s, RelocationConfig{});
+  relocator.build_index();
   state.counters["build_cpu_ms"] = bench::cpu_ms_since(built);
   state.counters["index_MiB"] = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(99);

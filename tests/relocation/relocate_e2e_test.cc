@@ -109,5 +109,26 @@ TEST(RelocateEndToEnd, AWideRingNeedsAndGetsAWiderPairingIndex) {
   EXPECT_GE(top1, 18) << "top-1 " << top1 << "/" << trials;
 }
 
+// The pairing index is built as searches need it; built in full first, it answers the same.
+TEST(RelocateEndToEnd, TheIndexBuiltInFullOrAsNeededGivesTheSameSolutions) {
+  const testing::TestScene scene = testing::corridor();
+  const Scene s = make_scene(scene.map);
+  const Relocator lazy(s, RelocationConfig{}), eager(s, RelocationConfig{});
+  eager.build_index();
+  const std::vector<Pose2> ring = ring_b21();
+  std::mt19937_64 rng(5);
+  for (int t = 0; t < 10; ++t) {
+    const auto obs = scan_observations(ring, simulate_scan(s, ring, testing::random_pose(scene, rng), SimulatorConfig{}, rng));
+    const RelocationResult a = lazy.relocate(obs), b = eager.relocate(obs);
+    ASSERT_EQ(a.solutions.size(), b.solutions.size());
+    EXPECT_EQ(a.stats.pairings, b.stats.pairings);
+    for (std::size_t k = 0; k < a.solutions.size(); ++k) {
+      EXPECT_EQ(a.solutions[k].matches, b.solutions[k].matches);
+      EXPECT_DOUBLE_EQ(a.solutions[k].pose.x, b.solutions[k].pose.x);
+      EXPECT_DOUBLE_EQ(a.solutions[k].pose.theta, b.solutions[k].pose.theta);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace echoloc
