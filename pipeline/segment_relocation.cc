@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "geometry/errors.h"
 #include "local_mapping/local_map.h"
 
 namespace echoloc {
@@ -12,6 +13,8 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
   segment.local_map.beta = config.beta;
   segment.local_map.max_range = std::min(segment.local_map.max_range, config.max_range);
   segment.local_map.validate();
+  if (!(segment.search_below >= 0.0 && segment.search_below <= 1.0))
+    throw ConfigError("search_below must be a share of the returns, between 0 and 1");
   return segment;
 }
 
@@ -72,6 +75,11 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   // Every return of the segment decides between them.
   RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
   if (result.solutions.empty()) result.solutions = scan.solutions;
+  if (result.solutions.empty() ||
+      result.solutions.front().matches < segment_.search_below * static_cast<double>(observations.size())) {
+    add(stats, result.stats);
+    result = relocator_.relocate(observations, poses, segment_.heading_tolerance);
+  }
   add(result.stats, stats);
   result.complete = result.complete && complete;
   return result;

@@ -6,6 +6,8 @@
 //   poses   = align(global map, local)               // relocation/align.h: feature-pair search
 //   poses  += relocate(observations of the last frame)   // the interpretation tree, one scan
 //   result  = verify(observations, poses)            // steps 3-5 of Algorithm 1 over every return
+//   if result explains too few returns:
+//     result = relocate(observations, seeds = poses)  // the whole tree, bounded by the seeds
 //
 // The local map turns hundreds of returns into a few dozen features, and aligning features
 // is far cheaper than pairing returns; a single scan's search adds the hypotheses a poor local
@@ -36,6 +38,11 @@ struct SegmentConfig {
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;
+  // When the best verified pose explains less than this share of the segment's returns (or
+  // there is none), the hypotheses are not trusted: the interpretation tree searches every
+  // return, seeded with them (Relocator::relocate with seeds). Real sonar (sparse, cluttered
+  // returns, few features fused) needs it; well-explained segments never pay for it. 0: never.
+  double search_below = 0.5;
 
   // Alignment of sonar local maps: point features may be corners or edges (one sonar cannot
   // tell them apart), three matched features suffice to propose a pose (the returns decide),

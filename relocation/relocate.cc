@@ -204,6 +204,11 @@ RelocationResult Relocator::verify(std::span<const Observation> observations, st
 }
 
 RelocationResult Relocator::relocate(std::span<const Observation> observations) const {
+  return relocate(observations, {}, 0.0);
+}
+
+RelocationResult Relocator::relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
+                                     double heading_tolerance) const {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   Search search(*this, observations);
@@ -226,6 +231,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
         if (const double d = (frame[i].s - frame[j].s).norm(); d > config_.max_sensor_spacing + 1e-9)
           throw InputError("two sensors of one frame are " + std::to_string(d) + " m apart, more than max_sensor_spacing (" +
                            std::to_string(config_.max_sensor_spacing) + " m)");
+  for (const Pose2& seed : seeds) search.match_and_refine(seed, HeadingInterval{-heading_tolerance, heading_tolerance}, {});
   std::size_t unsearched = echoes.size();
   long long since_clock = 0;
   for (std::size_t k = 0; k < frames.size() && result.complete; ++k) {

@@ -40,6 +40,12 @@ class Relocator {
 
   RelocationResult relocate(std::span<const Observation> observations) const;
 
+  // The same search, its solution set first seeded with poses found another way (verified as
+  // verify() does, headings trusted to +-heading_tolerance): the seeds' solutions bound the
+  // tree from its first pairing, and the result is still the exhaustive search's.
+  RelocationResult relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
+                            double heading_tolerance) const;
+
   // Steps 3-5 only, from given trial poses (hypotheses found another way, e.g. by aligning a
   // local map): each pose's returns are matched, refined and re-matched, pruned by N/Delta,
   // clustered and ranked exactly as the search's own trial poses. Each pose's heading is

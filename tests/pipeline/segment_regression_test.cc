@@ -43,10 +43,11 @@ TEST_P(SegmentRegression, TopOneSuccessOnFortyFrameWindowsStaysAboveItsFloor) {
 }
 
 // Measured (window 40): building1 18/18 and building5 19/19 at stride 20, infinite_corridor
-// 40/41 at stride 40 (78/81 at stride 20).
+// 41/41 at stride 40 (40/41 before segments the hypotheses explain poorly were searched in
+// full, SegmentConfig::search_below).
 INSTANTIATE_TEST_SUITE_P(Drives, SegmentRegression,
                          ::testing::Values(Floor{"building1", 20, 0.94}, Floor{"building5", 20, 0.94},
-                                           Floor{"infinite_corridor", 40, 0.90}),
+                                           Floor{"infinite_corridor", 40, 0.95}),
                          [](const auto& info) { return std::string(info.param.env); });
 
 TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {

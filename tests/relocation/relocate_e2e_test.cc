@@ -130,5 +130,27 @@ TEST(RelocateEndToEnd, TheIndexBuiltInFullOrAsNeededGivesTheSameSolutions) {
   }
 }
 
+// Seeds (poses found another way) only bound the search: with the truth and a wrong pose as
+// seeds the best solution is the unseeded search's, and no more pairings are tried.
+TEST(RelocateEndToEnd, SeedsBoundTheSearchButDoNotChangeItsAnswer) {
+  const testing::TestScene scene = testing::corridor();
+  const Scene s = make_scene(scene.map);
+  const Relocator relocator(s, RelocationConfig{});
+  const std::vector<Pose2> ring = ring_b21();
+  std::mt19937_64 rng(8);
+  for (int t = 0; t < 10; ++t) {
+    const Pose2 truth = testing::random_pose(scene, rng);
+    const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig{}, rng));
+    const RelocationResult plain = relocator.relocate(obs);
+    ASSERT_FALSE(plain.solutions.empty());
+    const Pose2 seeds[] = {truth, {truth.x + 3.0, truth.y, truth.theta + 0.5}};
+    const RelocationResult seeded = relocator.relocate(obs, seeds, 5 * kDeg);
+    ASSERT_FALSE(seeded.solutions.empty());
+    EXPECT_EQ(seeded.solutions[0].matches, plain.solutions[0].matches);
+    EXPECT_TRUE(near_pose(seeded.solutions[0].pose, plain.solutions[0].pose, 0.01, 0.5 * kDeg));
+    EXPECT_LE(seeded.stats.pairings, plain.stats.pairings);
+  }
+}
+
 }  // namespace
 }  // namespace echoloc
