@@ -1,6 +1,7 @@
 #include "bench_support.h"
 
 #include <algorithm>
+#include <map>
 #include <string>
 
 namespace echoloc::bench {
@@ -29,6 +30,17 @@ void Timings::report(benchmark::State& state) const {
   };
   put(ms_, "ms");
   put(cpu_ms_, "cpu_ms");
+}
+
+const Drive& shipped_drive(const std::string& env) {
+  static std::map<std::string, Drive> cache;
+  auto it = cache.find(env);
+  if (it == cache.end()) {
+    const std::string root = ECHOLOC_SOURCE_DIR;
+    it = cache.emplace(env, Drive{read_map(root + "/maps/environments/" + env + ".json"),
+                                  read_log(root + "/data/datasets/" + env + "-drive.json")}).first;
+  }
+  return it->second;
 }
 
 }  // namespace echoloc::bench

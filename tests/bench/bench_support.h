@@ -4,16 +4,20 @@
 // binary replaces the global operator new and delete, heap.cc, and counts live heap bytes).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstddef>
 #include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "data/observations.h"
 #include "data/simulator.h"
+#include "data/sonar_log.h"
 #include "geometry/scene.h"
+#include "maps/feature_map.h"
 
 namespace echoloc::bench {
 
@@ -51,5 +55,30 @@ std::size_t heap_bytes();
 std::size_t heap_peak();
 void reset_heap_peak();
 constexpr double kMiB = 1024.0 * 1024.0;
+
+// Each iteration of `state` calls relocate on the next of `inputs` (in turn), timed: reports
+// the Timings counters and peak_MiB, the most heap one call needed above what was live before.
+template <typename Input, typename Relocate>
+void time_each(benchmark::State& state, const std::vector<Input>& inputs, Relocate&& relocate) {
+  Timings timings;
+  std::size_t next = 0, peak = 0;
+  for (auto _ : state) {
+    const std::size_t live = heap_bytes();
+    reset_heap_peak();
+    const auto t0 = Timings::now();
+    benchmark::DoNotOptimize(relocate(inputs[next++ % inputs.size()]));
+    timings.add(t0);
+    peak = std::max(peak, heap_peak() - live);
+  }
+  timings.report(state);
+  state.counters["peak_MiB"] = peak / kMiB;
+}
+
+// A shipped environment's map and drive (maps/environments, data/datasets), read once.
+struct Drive {
+  FeatureMap map;
+  SonarLog log;
+};
+const Drive& shipped_drive(const std::string& env);
 
 }  // namespace echoloc::bench

@@ -14,21 +14,8 @@
 namespace echoloc {
 namespace {
 
-struct Drive {
-  FeatureMap map;
-  SonarLog log;
-};
-
-const Drive& shipped(const std::string& env) {
-  static std::map<std::string, Drive> cache;
-  auto it = cache.find(env);
-  if (it == cache.end()) {
-    const std::string root = ECHOLOC_SOURCE_DIR;
-    it = cache.emplace(env, Drive{read_map(root + "/maps/environments/" + env + ".json"),
-                                  read_log(root + "/data/datasets/" + env + "-drive.json")}).first;
-  }
-  return it->second;
-}
+using bench::Drive;
+const Drive& shipped(const std::string& env) { return bench::shipped_drive(env); }
 
 MclConfig config(const SonarLog& log, int particles) {
   MclConfig c;

@@ -34,21 +34,10 @@ void relocate_scans(benchmark::State& state, const FeatureMap& map, const DrawPo
   const double index_mib = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(2024);
   const auto scans = bench::simulate_scans(scene, ring_b21(), draw, 30, rng);
-  bench::Timings timings;
-  std::size_t next = 0, peak = 0;
-  for (auto _ : state) {
-    const std::size_t live = bench::heap_bytes();
-    bench::reset_heap_peak();
-    const auto t0 = bench::Timings::now();
-    benchmark::DoNotOptimize(relocator.relocate(scans[next++ % scans.size()]));
-    timings.add(t0);
-    peak = std::max(peak, bench::heap_peak() - live);
-  }
-  timings.report(state);
+  bench::time_each(state, scans, [&](const auto& obs) { return relocator.relocate(obs); });
   state.counters["features"] = static_cast<double>(map.features.size());
   state.counters["build_cpu_ms"] = build_ms;
   state.counters["index_MiB"] = index_mib;
-  state.counters["peak_MiB"] = peak / bench::kMiB;
 }
 
 void scene_scans(benchmark::State& state, const testing::TestScene& scene) {

@@ -28,23 +28,12 @@ void relocate(benchmark::State& state, const testing::TestScene& scene, const st
   state.counters["index_MiB"] = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(99);
   const auto scans = bench::simulate_scans(s, ring, [&](std::mt19937_64& r) { return testing::random_pose(scene, r); }, 12, rng);
-  bench::Timings timings;
-  std::size_t next = 0, peak = 0;
-  for (auto _ : state) {
-    const std::size_t live = bench::heap_bytes();
-    bench::reset_heap_peak();
-    const auto t0 = bench::Timings::now();
-    benchmark::DoNotOptimize(relocator.relocate(scans[next++ % scans.size()]));
-    timings.add(t0);
-    peak = std::max(peak, bench::heap_peak() - live);
-  }
-  timings.report(state);
+  bench::time_each(state, scans, [&](const auto& obs) { return relocator.relocate(obs); });
   state.counters["features"] = static_cast<double>(scene.map.features.size());
   state.counters["sonars"] = static_cast<double>(ring.size());
   double returns = 0;
   for (const auto& scan : scans) returns += double(scan.size()) / scans.size();
   state.counters["returns"] = returns;
-  state.counters["peak_MiB"] = peak / bench::kMiB;
 }
 
 // Corridor length for about `features` features (3.3 per metre).

@@ -24,21 +24,8 @@
 namespace echoloc {
 namespace {
 
-struct Drive {
-  FeatureMap map;
-  SonarLog log;
-};
-
-const Drive& shipped(const std::string& env) {
-  static std::map<std::string, Drive> cache;
-  auto it = cache.find(env);
-  if (it == cache.end()) {
-    const std::string root = ECHOLOC_SOURCE_DIR;
-    it = cache.emplace(env, Drive{read_map(root + "/maps/environments/" + env + ".json"),
-                                  read_log(root + "/data/datasets/" + env + "-drive.json")}).first;
-  }
-  return it->second;
-}
+using bench::Drive;
+const Drive& shipped(const std::string& env) { return bench::shipped_drive(env); }
 
 // A drive along the middle of a 240 m corridor, as scripts/make-datasets.sh simulates the
 // shipped ones (realistic sonar, default odometry drift; no people).
@@ -67,21 +54,10 @@ void segments(benchmark::State& state, const Drive& drive) {
     segs.push_back(observations(drive.log, last - window + 1, last));
     returns += segs.back().size() / 8.0;
   }
-  bench::Timings timings;
-  std::size_t next = 0, peak = 0;
-  for (auto _ : state) {
-    const std::size_t live = bench::heap_bytes();
-    bench::reset_heap_peak();
-    const auto t0 = bench::Timings::now();
-    benchmark::DoNotOptimize(relocator.relocate(segs[next++ % segs.size()]));
-    timings.add(t0);
-    peak = std::max(peak, bench::heap_peak() - live);
-  }
-  timings.report(state);
+  bench::time_each(state, segs, [&](const auto& obs) { return relocator.relocate(obs); });
   state.counters["window"] = window;
   state.counters["returns"] = returns;
   state.counters["features"] = static_cast<double>(drive.map.features.size());
-  state.counters["peak_MiB"] = peak / bench::kMiB;
 }
 
 void BM_Segment_Building1(benchmark::State& state) { segments(state, shipped("building1")); }
