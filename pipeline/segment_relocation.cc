@@ -75,8 +75,9 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   // Every return of the segment decides between them.
   RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
   if (result.solutions.empty()) result.solutions = scan.solutions;
-  if (result.solutions.empty() ||
-      result.solutions.front().matches < segment_.search_below * static_cast<double>(observations.size())) {
+  // Hypotheses that explain too little: the whole tree, unless the deadline has passed.
+  if (complete && (result.solutions.empty() ||
+                   result.solutions.front().matches < segment_.search_below * static_cast<double>(observations.size()))) {
     add(stats, result.stats);
     result = relocator_.relocate(observations, poses, segment_.heading_tolerance);
   }

@@ -217,6 +217,16 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   SolutionSet& solutions = search.solutions;
   RelocationResult& result = search.result;
 
+  // The pairing index reaches only as far as two sensors of one frame can be apart.
+  for (const std::vector<Echo>& frame : frames)
+    for (std::size_t i = 0; i < frame.size(); ++i)
+      for (std::size_t j = i + 1; j < frame.size(); ++j)
+        if (const double d = (frame[i].s - frame[j].s).norm(); d > config_.max_sensor_spacing + 1e-9)
+          throw InputError("two sensors of one frame are " + std::to_string(d) + " m apart, more than max_sensor_spacing (" +
+                           std::to_string(config_.max_sensor_spacing) + " m)");
+  // Steps 3-4 for the seeds: their solutions bound the tree from the start.
+  for (const Pose2& seed : seeds) search.match_and_refine(seed, HeadingInterval{-heading_tolerance, heading_tolerance}, {});
+
   // Step 1: every pair of returns with every pair of targets, pruned by binary constraints.
   // The two returns of a pairing come from one frame (one scan: any two), the last frame first.
   // Two pigeonhole bounds keep this exhaustive while N rises (Algorithm 1, lines 45-48):
@@ -225,13 +235,6 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   //    m - N + 2 returns of each frame (plus spares, against ill-conditioned pairs) suffice;
   //  - a solution not found in the k frames searched has at most one match in each, so at most
   //    k + (returns in the frames left) matches: once that is below N, the search is over.
-  for (const std::vector<Echo>& frame : frames)
-    for (std::size_t i = 0; i < frame.size(); ++i)
-      for (std::size_t j = i + 1; j < frame.size(); ++j)
-        if (const double d = (frame[i].s - frame[j].s).norm(); d > config_.max_sensor_spacing + 1e-9)
-          throw InputError("two sensors of one frame are " + std::to_string(d) + " m apart, more than max_sensor_spacing (" +
-                           std::to_string(config_.max_sensor_spacing) + " m)");
-  for (const Pose2& seed : seeds) search.match_and_refine(seed, HeadingInterval{-heading_tolerance, heading_tolerance}, {});
   std::size_t unsearched = echoes.size();
   long long since_clock = 0;
   for (std::size_t k = 0; k < frames.size() && result.complete; ++k) {
