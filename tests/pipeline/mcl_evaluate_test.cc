@@ -8,24 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/cli.h"
+#include "support/in_process.h"
 
 namespace echoloc {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "echoloc");
-  std::vector<const char*> argv;
-  for (const std::string& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using testing::CliRun;
+CliRun run(std::vector<std::string> args) { return testing::run_in_process(std::move(args)); }
 
 const std::string kRoot = ECHOLOC_SOURCE_DIR;
 const std::vector<std::string> kMuseum{"evaluate", "--map", kRoot + "/maps/environments/museum.json", "--log",

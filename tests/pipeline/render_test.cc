@@ -17,9 +17,9 @@
 #include "data/observations.h"
 #include "geometry/errors.h"
 #include "maps/feature_map.h"
-#include "pipeline/cli.h"
 #include "pipeline/render.h"
 #include "pipeline/result_json.h"
+#include "support/in_process.h"
 #include "support/scenes.h"
 
 namespace echoloc {
@@ -208,14 +208,10 @@ TEST(Render, BadConfigThrows) {
 struct Cli {
   std::string out, err;
   int run(std::vector<std::string> args) {
-    args.insert(args.begin(), "echoloc");
-    std::vector<const char*> argv;
-    for (const std::string& a : args) argv.push_back(a.c_str());
-    std::ostringstream o, e;
-    const int status = run_cli(static_cast<int>(argv.size()), argv.data(), o, e);
-    out = o.str();
-    err = e.str();
-    return status;
+    testing::CliRun r = testing::run_in_process(std::move(args));
+    out = std::move(r.out);
+    err = std::move(r.err);
+    return r.code;
   }
 };
 

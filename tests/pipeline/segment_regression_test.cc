@@ -11,6 +11,7 @@
 #include "maps/feature_map.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/segment_relocation.h"
+#include "support/datasets.h"
 
 namespace echoloc {
 namespace {
@@ -25,13 +26,9 @@ class SegmentRegression : public ::testing::TestWithParam<Floor> {};
 
 TEST_P(SegmentRegression, TopOneSuccessOnFortyFrameWindowsStaysAboveItsFloor) {
   const Floor f = GetParam();
-  const std::string root = ECHOLOC_SOURCE_DIR;
-  const FeatureMap map = read_map(root + "/maps/environments/" + f.env + ".json");
-  const SonarLog log = read_log(root + "/data/datasets/" + f.env + "-drive.json");
-  RelocationConfig config;
-  config.min_range = log.min_range;
-  config.max_range = log.max_range;
-  const SegmentRelocator relocator(map, config);
+  const testing::Dataset d = testing::shipped_dataset(f.env, "drive");
+  const SonarLog& log = d.log;
+  const SegmentRelocator relocator(d.map, d.config);
   EvaluationConfig ec;
   ec.window = 40;
   ec.stride = f.stride;
@@ -53,13 +50,9 @@ INSTANTIATE_TEST_SUITE_P(Drives, SegmentRegression,
 TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
   // The last frame alone and the 40-frame window ending there, on the corridor drive: the
   // window must be right wherever the scan is, and right more often.
-  const std::string root = ECHOLOC_SOURCE_DIR;
-  const FeatureMap map = read_map(root + "/maps/environments/infinite_corridor.json");
-  const SonarLog log = read_log(root + "/data/datasets/infinite_corridor-drive.json");
-  RelocationConfig config;
-  config.min_range = log.min_range;
-  config.max_range = log.max_range;
-  const SegmentRelocator relocator(map, config);
+  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  const SonarLog& log = d.log;
+  const SegmentRelocator relocator(d.map, d.config);
   int scan_right = 0, window_right = 0, lost = 0;
   for (int last = 239; last < int(log.frames.size()); last += 160) {
     const auto right = [&](const RelocationResult& r) {
@@ -77,23 +70,14 @@ TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
   EXPECT_LE(lost, 1);
 }
 
-}  // namespace
-}  // namespace echoloc
-
-namespace echoloc {
-namespace {
-
 TEST(SegmentRelocation, TheResultIsIdenticalForAnyThreadCount) {
-  const std::string root = ECHOLOC_SOURCE_DIR;
-  const FeatureMap map = read_map(root + "/maps/environments/building5.json");
-  const SonarLog log = read_log(root + "/data/datasets/building5-drive.json");
+  const testing::Dataset d = testing::shipped_dataset("building5", "drive");
+  const SonarLog& log = d.log;
   std::vector<RelocationResult> results;
   for (const int threads : {1, 2, 3, 8}) {
-    RelocationConfig config;
-    config.min_range = log.min_range;
-    config.max_range = log.max_range;
+    RelocationConfig config = d.config;
     config.threads = threads;
-    const SegmentRelocator relocator(map, config);
+    const SegmentRelocator relocator(d.map, config);
     for (const int last : {59, 219, 339}) results.push_back(relocator.relocate(observations(log, last - 39, last)));
   }
   for (std::size_t k = 3; k < results.size(); ++k) {

@@ -6,6 +6,7 @@
 
 #include "maps/feature_map.h"
 #include "pipeline/evaluate.h"
+#include "support/datasets.h"
 
 namespace echoloc {
 namespace {
@@ -19,13 +20,9 @@ class SingleScanRegression : public ::testing::TestWithParam<Floor> {};
 
 TEST_P(SingleScanRegression, TopOneSuccessStaysAboveItsFloor) {
   const Floor f = GetParam();
-  const std::string root = ECHOLOC_SOURCE_DIR;
-  const FeatureMap map = read_map(root + "/maps/environments/" + f.env + ".json");
-  const SonarLog log = read_log(root + "/data/datasets/" + f.env + "-scans.json");
-  RelocationConfig config;
-  config.min_range = log.min_range;
-  config.max_range = log.max_range;
-  const Relocator relocator(make_scene(map), config);
+  const testing::Dataset d = testing::shipped_dataset(f.env, "scans");
+  const SonarLog& log = d.log;
+  const Relocator relocator(make_scene(d.map), d.config);
   const EvaluationSummary s = summarize(evaluate(search_method(relocator, log), log, EvaluationConfig{}));
   ASSERT_EQ(s.segments, 60);
   EXPECT_GE(double(s.top1) / s.segments, f.top1) << f.env << ": top-1 " << s.top1 << "/" << s.segments;
