@@ -26,6 +26,7 @@ class RelocationOptions {
   std::string loss_ = "huber";
   std::string segment_method_ = "local-map";
   bool no_scan_hypotheses_ = false;
+  double scan_below_ = SegmentConfig{}.scan_below;
   double search_below_ = SegmentConfig{}.search_below;
 };
 

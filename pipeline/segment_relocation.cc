@@ -1,7 +1,6 @@
 #include "pipeline/segment_relocation.h"
 
 #include <algorithm>
-#include <thread>
 
 #include "geometry/errors.h"
 #include "local_mapping/local_map.h"
@@ -13,8 +12,9 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
   segment.local_map.beta = config.beta;
   segment.local_map.max_range = std::min(segment.local_map.max_range, config.max_range);
   segment.local_map.validate();
-  if (!(segment.search_below >= 0.0 && segment.search_below <= 1.0))
-    throw ConfigError("search_below must be a share of the returns, between 0 and 1");
+  for (const auto& [name, share] : {std::pair{"scan_below", segment.scan_below}, {"search_below", segment.search_below}})
+    if (!(share >= 0.0 && share <= 1.0))
+      throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   return segment;
 }
 
@@ -38,47 +38,45 @@ SegmentRelocator::SegmentRelocator(const FeatureMap& map, const RelocationConfig
 
 RelocationResult SegmentRelocator::relocate(std::span<const Observation> observations) const {
   if (!segment_.use_local_map || one_frame(observations)) return relocator_.relocate(observations);
-  // Hypotheses from the interpretation tree over the last frame's returns (a single scan),
-  // on a second thread when there is one, while the local map is built and aligned.
-  RelocationResult scan;
-  const auto search_last_scan = [&] {
+  const auto explains = [&](const RelocationResult& r, double share) {
+    return !r.solutions.empty() && r.solutions.front().matches >= share * static_cast<double>(observations.size());
+  };
+  SearchStats stats;
+  bool complete = true;
+  const auto tally = [&](const RelocationResult& r) {
+    add(stats, r.stats);
+    complete = complete && r.complete;
+  };
+  // Stage 1: hypotheses from the local map aligned with the global one, verified by every
+  // return of the segment.
+  std::vector<Pose2> poses;
+  const LocalMap local = build_local_map(observations, segment_.local_map);
+  if (local.features.size() >= 2) {
+    const RelocationResult aligned = aligner_.align(local.feature_map());
+    for (const Solution& s : aligned.solutions) poses.push_back(s.pose);
+    tally(aligned);
+  }
+  RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
+  // Stage 2: too little explained, so the interpretation tree over the last frame's returns (a
+  // single scan) adds its poses, verified with the aligned ones.
+  if ((result.solutions.empty() || !explains(result, segment_.scan_below)) && complete) {
     const int last_frame = std::max_element(observations.begin(), observations.end(), [](const auto& a, const auto& b) {
                              return a.frame < b.frame;
                            })->frame;
     std::vector<Observation> last;
     for (const Observation& o : observations)
       if (o.frame == last_frame) last.push_back(o);
-    scan = relocator_.relocate(last);
-  };
-  std::jthread scan_thread;
-  const bool two_threads = relocator_.config().threads != 1 && std::thread::hardware_concurrency() > 1;
-  if (segment_.scan_hypotheses && two_threads) scan_thread = std::jthread(search_last_scan);
-  // Hypotheses from the local map aligned with the global one.
-  std::vector<Pose2> poses;
-  SearchStats stats;
-  bool complete = true;
-  const LocalMap local = build_local_map(observations, segment_.local_map);
-  if (local.features.size() >= 2) {
-    const RelocationResult aligned = aligner_.align(local.feature_map());
-    for (const Solution& s : aligned.solutions) poses.push_back(s.pose);
-    add(stats, aligned.stats);
-    complete = aligned.complete;
+    const RelocationResult scan = relocator_.relocate(last);
+    tally(scan);
+    for (const Solution& s : scan.solutions) poses.push_back(s.pose);
+    tally(result);
+    result = relocator_.verify(observations, poses, segment_.heading_tolerance);
+    if (result.solutions.empty()) result.solutions = scan.solutions;
   }
-  if (scan_thread.joinable()) {
-    scan_thread.join();
-  } else if (segment_.scan_hypotheses || poses.empty()) {
-    search_last_scan();
-  }
-  for (const Solution& s : scan.solutions) poses.push_back(s.pose);
-  add(stats, scan.stats);
-  complete = complete && scan.complete;
-  // Every return of the segment decides between them.
-  RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
-  if (result.solutions.empty()) result.solutions = scan.solutions;
-  // Hypotheses that explain too little: the whole tree, unless the deadline has passed.
-  if (complete && (result.solutions.empty() ||
-                   result.solutions.front().matches < segment_.search_below * static_cast<double>(observations.size()))) {
-    add(stats, result.stats);
+  // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses
+  // (unless the deadline has passed).
+  if (segment_.search_below > 0.0 && !explains(result, segment_.search_below) && complete) {
+    tally(result);
     result = relocator_.relocate(observations, poses, segment_.heading_tolerance);
   }
   add(result.stats, stats);

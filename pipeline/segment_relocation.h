@@ -2,20 +2,23 @@
 // Segment (multi-vantage) relocation: where the robot is at the last frame of a trajectory
 // segment, from all the segment's returns carried into that frame by odometry.
 //
-//   local   = build_local_map(observations)          // local_mapping/: fuse returns into features
-//   poses   = align(global map, local)               // relocation/align.h: feature-pair search
-//   poses  += relocate(observations of the last frame)   // the interpretation tree, one scan
-//   result  = verify(observations, poses)            // steps 3-5 of Algorithm 1 over every return
+//   local   = build_local_map(observations)              // local_mapping/: fuse returns into features
+//   poses   = align(global map, local)                   // relocation/align.h: feature-pair search
+//   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
 //   if result explains too few returns:
-//     result = relocate(observations, seeds = poses)  // the whole tree, bounded by the seeds
+//     poses += relocate(observations of the last frame)  // the interpretation tree, one scan
+//     result = verify(observations, poses)
+//   if result still explains too few returns:
+//     result = relocate(observations, seeds = poses)     // the whole tree, bounded by the seeds
 //
 // The local map turns hundreds of returns into a few dozen features, and aligning features
-// is far cheaper than pairing returns; a single scan's search adds the hypotheses a poor local
-// map misses (open spaces, few walls in range). The returns of the whole segment then decide
-// between the hypotheses and refine them, so the reported pose, its match count and its
-// ranking mean what they mean for a single scan. Searching all returns directly (the
-// interpretation tree over the segment, use_local_map = false) is exact but 10-100x slower
-// on 40-frame windows (measured: README). A single frame is relocated by the search directly.
+// is far cheaper than pairing returns: most segments end after the first stage, in a few
+// milliseconds. A single scan's search adds the hypotheses a poor local map misses (open
+// spaces, few walls in range), and the whole tree those that neither finds (real sonar's
+// sparse, cluttered returns). Each stage is paid for only when the one before explains less
+// than a share of the returns (`scan_below`, `search_below`). The returns of the whole segment decide between the
+// hypotheses and refine them, so the reported pose, its match count and its ranking mean what
+// they mean for a single scan. A single frame is relocated by the search directly.
 #include <span>
 
 #include "local_mapping/config.h"
@@ -31,17 +34,20 @@ struct SegmentConfig {
   // false: segments go straight to the interpretation tree over all returns (slower; the
   // local map is not used).
   bool use_local_map = true;
-  // The interpretation tree over the last frame's returns (a single scan) also proposes
-  // poses, verified with the aligned ones by all the segment's returns. false: only when the
-  // local map proposes none (a single-scan fallback).
-  bool scan_hypotheses = true;
+  // When the best aligned pose explains less than this share of the segment's returns (or
+  // there is none), the interpretation tree over the last frame's returns (a single scan) adds
+  // its poses, verified with the aligned ones by all the segment's returns. On the simulated
+  // drives the truth explains 77-88 % of a 10-frame window and the wrong places the local map
+  // proposes 50-69 %. 0: only when the aligned poses leave no solution at all.
+  double scan_below = 0.75;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;
-  // When the best verified pose explains less than this share of the segment's returns (or
-  // there is none), the hypotheses are not trusted: the interpretation tree searches every
-  // return, seeded with them (Relocator::relocate with seeds). Real sonar (sparse, cluttered
-  // returns, few features fused) needs it; well-explained segments never pay for it. 0: never.
+  // When the best verified pose, the last frame's search's included, still explains less than
+  // this share of the segment's returns (or there is none), the hypotheses are not trusted: the
+  // interpretation tree searches every return, seeded with them (Relocator::relocate with
+  // seeds). Real sonar (sparse, cluttered returns, few features fused) needs it;
+  // well-explained segments never pay for it. 0: never.
   double search_below = 0.5;
 
   // Alignment of sonar local maps: point features may be corners or edges (one sonar cannot

@@ -148,8 +148,14 @@ struct Relocator::Search {
       if (!refined_assignments.insert(assignment_key(matches)).second) return;  // done before
       ++result.stats.refined;
       refined = refine_pose(relocator.scene_, echoes, matches, refined.pose, config);
+      // Re-matching keeps the headings all the matches' cones allow (Eq. 3.2). When no one
+      // heading satisfies them all (hundreds of returns of a segment whose old frames carry
+      // odometry heading error; cones are not sharp), the refined heading itself: each return's
+      // cone is then checked at it. (An unbounded interval here let the first few re-matches
+      // pick the heading: a pose 4 cm from the truth explaining 593 of 785 returns re-matched
+      // 62 and diverged.)
       HeadingInterval h2 = matcher.heading_interval(refined.pose, echoes, matches);
-      if (h2.empty()) h2 = HeadingInterval{};
+      if (h2.empty()) h2 = HeadingInterval{0.0, 0.0};
       std::vector<Match> rematched;
       matcher.match_remaining(refined.pose, echoes, h2, rematched, 0);
       if (assignment_key(rematched) == assignment_key(matches)) break;

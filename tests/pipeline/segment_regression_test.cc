@@ -1,8 +1,9 @@
 // Regression floors for segment (multi-vantage) relocation on the shipped drives
 // (data/datasets/<env>-drive.json: realistic simulated sonar, drifting odometry, people):
-// windows of 40 frames (6 m of travel at most), local map + alignment + verification with
-// every return (pipeline/segment_relocation.h). Floors are the measured top-1 rates less a
-// margin of about one segment in twenty.
+// windows of 10 and 40 frames (1.5 and 6 m of travel at most), local map + alignment +
+// verification with every return, and the later stages where that explains too little
+// (pipeline/segment_relocation.h). Floors are the measured top-1 rates less a margin of about
+// one segment in twenty.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,19 +19,20 @@ namespace {
 
 struct Floor {
   const char* env;
+  int window;
   int stride;
   double top1;  // measured 2026-12-14, less the margin
 };
 
 class SegmentRegression : public ::testing::TestWithParam<Floor> {};
 
-TEST_P(SegmentRegression, TopOneSuccessOnFortyFrameWindowsStaysAboveItsFloor) {
+TEST_P(SegmentRegression, TopOneSuccessStaysAboveItsFloor) {
   const Floor f = GetParam();
   const testing::Dataset d = testing::shipped_dataset(f.env, "drive");
   const SonarLog& log = d.log;
   const SegmentRelocator relocator(d.map, d.config);
   EvaluationConfig ec;
-  ec.window = 40;
+  ec.window = f.window;
   ec.stride = f.stride;
   const EvaluationSummary s = summarize(evaluate(search_method(relocator, log), log, ec));
   ASSERT_GE(s.segments, 9);
@@ -41,11 +43,16 @@ TEST_P(SegmentRegression, TopOneSuccessOnFortyFrameWindowsStaysAboveItsFloor) {
 
 // Measured (window 40): building1 18/18 and building5 19/19 at stride 20, infinite_corridor
 // 41/41 at stride 40 (40/41 before segments the hypotheses explain poorly were searched in
-// full, SegmentConfig::search_below).
+// full, SegmentConfig::search_below). Window 10: building5 16/16 at stride 25,
+// infinite_corridor 17/17 at stride 100; trusting the aligned poses whenever they explain half
+// the returns (no last-frame search below SegmentConfig::scan_below) gave 14/16 and 14/17.
 INSTANTIATE_TEST_SUITE_P(Drives, SegmentRegression,
-                         ::testing::Values(Floor{"building1", 20, 0.94}, Floor{"building5", 20, 0.94},
-                                           Floor{"infinite_corridor", 40, 0.95}),
-                         [](const auto& info) { return std::string(info.param.env); });
+                         ::testing::Values(Floor{"building1", 40, 20, 0.94}, Floor{"building5", 40, 20, 0.94},
+                                           Floor{"infinite_corridor", 40, 40, 0.95},
+                                           Floor{"building5", 10, 25, 0.93}, Floor{"infinite_corridor", 10, 100, 0.94}),
+                         [](const auto& info) {
+                           return std::string(info.param.env) + "_w" + std::to_string(info.param.window);
+                         });
 
 TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
   // The last frame alone and the 40-frame window ending there, on the corridor drive: the
