@@ -38,6 +38,8 @@ SegmentRelocator::SegmentRelocator(const FeatureMap& map, const RelocationConfig
 
 RelocationResult SegmentRelocator::relocate(std::span<const Observation> observations) const {
   if (!segment_.use_local_map || one_frame(observations)) return relocator_.relocate(observations);
+  // One deadline for the whole segment: the searches of stages 2 and 3 share what is left.
+  const Relocator::Clock::time_point until = relocator_.deadline(Relocator::Clock::now());
   const auto explains = [&](const RelocationResult& r, double share) {
     return !r.solutions.empty() && r.solutions.front().matches >= share * static_cast<double>(observations.size());
   };
@@ -46,6 +48,10 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   const auto tally = [&](const RelocationResult& r) {
     add(stats, r.stats);
     complete = complete && r.complete;
+  };
+  const auto time_left = [&] {
+    complete = complete && Relocator::Clock::now() < until;
+    return complete;
   };
   // Stage 1: hypotheses from the local map aligned with the global one, verified by every
   // return of the segment.
@@ -59,25 +65,24 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
   // Stage 2: too little explained, so the interpretation tree over the last frame's returns (a
   // single scan) adds its poses, verified with the aligned ones.
-  if ((result.solutions.empty() || !explains(result, segment_.scan_below)) && complete) {
+  if (!explains(result, segment_.scan_below) && time_left()) {
     const int last_frame = std::max_element(observations.begin(), observations.end(), [](const auto& a, const auto& b) {
                              return a.frame < b.frame;
                            })->frame;
     std::vector<Observation> last;
     for (const Observation& o : observations)
       if (o.frame == last_frame) last.push_back(o);
-    const RelocationResult scan = relocator_.relocate(last);
+    const RelocationResult scan = relocator_.relocate(last, {}, 0.0, until);
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
     tally(result);
     result = relocator_.verify(observations, poses, segment_.heading_tolerance);
     if (result.solutions.empty()) result.solutions = scan.solutions;
   }
-  // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses
-  // (unless the deadline has passed).
-  if (segment_.search_below > 0.0 && !explains(result, segment_.search_below) && complete) {
+  // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses.
+  if (segment_.search_below > 0.0 && !explains(result, segment_.search_below) && time_left()) {
     tally(result);
-    result = relocator_.relocate(observations, poses, segment_.heading_tolerance);
+    result = relocator_.relocate(observations, poses, segment_.heading_tolerance, until);
   }
   add(result.stats, stats);
   result.complete = result.complete && complete;

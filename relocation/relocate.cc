@@ -111,6 +111,13 @@ const Relocator::Neighbours& Relocator::neighbours(int f) const {
   return neighbours_[f];
 }
 
+Relocator::Clock::time_point Relocator::deadline(Clock::time_point start) const {
+  if (config_.deadline_ms <= 0.0) return Clock::time_point::max();
+  // Capped at a year, so the sum cannot overflow the clock's representation.
+  const std::chrono::duration<double, std::milli> ms(std::min(config_.deadline_ms, 3.6e6 * 24 * 365));
+  return start + std::chrono::duration_cast<Clock::duration>(ms);
+}
+
 void Relocator::build_index() const {
   for (int f = 0; f < static_cast<int>(faces_.size()); ++f) neighbours(f);
 }
@@ -214,9 +221,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
 }
 
 RelocationResult Relocator::relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
-                                     double heading_tolerance) const {
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
+                                     double heading_tolerance, Clock::time_point until) const {
+  until = std::min(until, deadline(Clock::now()));
   Search search(*this, observations);
   const auto& frames = search.frames;
   const auto& echoes = search.echoes;
@@ -267,10 +273,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
             const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
             for (int t = 0; t < n; ++t) search.test_trial(trials[t], e1, faces_[p], e2, faces_[q]);
           }
-          if (config_.deadline_ms > 0.0 && (since_clock += near.size()) > 4096) {
+          if (until != Clock::time_point::max() && (since_clock += near.size()) > 4096) {
             since_clock = 0;
-            const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
-            if (ms > config_.deadline_ms) result.complete = false;
+            if (Clock::now() > until) result.complete = false;
           }
         }
       }

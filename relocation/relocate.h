@@ -14,6 +14,7 @@
 // robot frame at the time of the last frame. A single scan and a segment of frames carried
 // together by odometry are searched by the same code; in a segment, the two returns of a
 // generating pairing come from one frame and all observations are matched.
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -40,11 +41,14 @@ class Relocator {
 
   RelocationResult relocate(std::span<const Observation> observations) const;
 
+  using Clock = std::chrono::steady_clock;
+
   // The same search, its solution set first seeded with poses found another way (verified as
   // verify() does, headings trusted to +-heading_tolerance): the seeds' solutions bound the
-  // tree from its first pairing, and the result is still the exhaustive search's.
+  // tree from its first pairing, and the result is still the exhaustive search's. The search
+  // also stops at `until` (a caller's own deadline, e.g. one segment's), whichever comes first.
   RelocationResult relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
-                            double heading_tolerance) const;
+                            double heading_tolerance, Clock::time_point until = Clock::time_point::max()) const;
 
   // Steps 3-5 only, from given trial poses (hypotheses found another way, e.g. by aligning a
   // local map): each pose's returns are matched, refined and re-matched, pruned by N/Delta,
@@ -53,6 +57,9 @@ class Relocator {
   // interval (Eq. 3.2), as a search trial pose's must with its generating pair's.
   RelocationResult verify(std::span<const Observation> observations, std::span<const Pose2> poses,
                           double heading_tolerance) const;
+
+  // When a search started at `start` must stop: start + config().deadline_ms, or never.
+  Clock::time_point deadline(Clock::time_point start) const;
 
   // Builds the whole pairing index now rather than as searches need it: for a long-lived
   // relocator that wants no first-search latency, and for measuring what the index costs.
