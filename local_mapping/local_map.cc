@@ -18,6 +18,7 @@ struct Hypothesis {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   double radius = 0.0;
   double rms = 0.0;
+  int pair[2] = {-1, -1};  // the two rays that proposed it
 };
 
 bool agrees(const Hypothesis& h, const Ray& r, double cos_half) {
@@ -99,12 +100,14 @@ class Builder {
         Line lines[2];
         for (int t = 0, n = common_tangents(a, b, lines); t < n; ++t) {
           Hypothesis h;
+          h.pair[0] = i, h.pair[1] = j;
           h.line = lines[t];
           if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near);
         }
         Eigen::Vector2d points[2];
         for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
           Hypothesis h;
+          h.pair[0] = i, h.pair[1] = j;
           h.plane = false;
           h.p = points[t];
           if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near);
@@ -234,6 +237,7 @@ class Builder {
       const auto [votes, index] = queue_.top();
       queue_.pop();
       Hypothesis h = hypotheses_[index];
+      if (assigned_[h.pair[0]] || assigned_[h.pair[1]]) continue;
       const std::vector<int> support = classify(h);
       const int count = int(support.size());
       if (count < config_.min_support || view_baseline(support) < config_.min_view_baseline ||

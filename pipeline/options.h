@@ -27,6 +27,7 @@ class RelocationOptions {
   std::string segment_method_ = "local-map";
   bool no_scan_hypotheses_ = false;
   double scan_below_ = SegmentConfig{}.scan_below;
+  int scan_frames_ = SegmentConfig{}.scan_frames;
   double search_below_ = SegmentConfig{}.search_below;
 };
 

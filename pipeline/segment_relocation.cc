@@ -1,6 +1,9 @@
 #include "pipeline/segment_relocation.h"
 
 #include <algorithm>
+#include <functional>
+#include <map>
+#include <vector>
 
 #include "geometry/errors.h"
 #include "local_mapping/local_map.h"
@@ -15,12 +18,25 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
   for (const auto& [name, share] : {std::pair{"scan_below", segment.scan_below}, {"search_below", segment.search_below}})
     if (!(share >= 0.0 && share <= 1.0))
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
+  if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
   return segment;
 }
 
 bool one_frame(std::span<const Observation> observations) {
   return std::all_of(observations.begin(), observations.end(),
                      [&](const Observation& o) { return o.frame == observations.front().frame; });
+}
+
+// The observations of up to `count` frames: the last frame's, then the others' with the most
+// returns first (among equals, the later frame: its returns carry the least odometry).
+std::vector<std::vector<Observation>> scan_frames(std::span<const Observation> observations, int count) {
+  std::map<int, std::vector<Observation>, std::greater<>> by_frame;
+  for (const Observation& o : observations) by_frame[o.frame].push_back(o);
+  std::vector<std::vector<Observation>> frames;
+  for (auto& [frame, obs] : by_frame) frames.push_back(std::move(obs));
+  std::stable_sort(frames.begin() + 1, frames.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  frames.resize(std::min<std::size_t>(frames.size(), std::max(0, count)));
+  return frames;
 }
 
 void add(SearchStats& total, const SearchStats& s) {
@@ -63,16 +79,12 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     tally(aligned);
   }
   RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
-  // Stage 2: too little explained, so the interpretation tree over the last frame's returns (a
-  // single scan) adds its poses, verified with the aligned ones.
-  if (!explains(result, segment_.scan_below) && time_left()) {
-    const int last_frame = std::max_element(observations.begin(), observations.end(), [](const auto& a, const auto& b) {
-                             return a.frame < b.frame;
-                           })->frame;
-    std::vector<Observation> last;
-    for (const Observation& o : observations)
-      if (o.frame == last_frame) last.push_back(o);
-    const RelocationResult scan = relocator_.relocate(last, {}, 0.0, until);
+  // Stage 2: too little explained, so the interpretation tree over one frame's returns (a
+  // single scan, carried into the last frame like every return) adds its poses, verified with
+  // the others; the last frame, then the fullest others, until enough is explained.
+  for (const std::vector<Observation>& frame : scan_frames(observations, segment_.scan_frames)) {
+    if (explains(result, segment_.scan_below) || !time_left()) break;
+    const RelocationResult scan = relocator_.relocate(frame, {}, 0.0, until);
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
     tally(result);

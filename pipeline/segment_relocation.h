@@ -5,8 +5,8 @@
 //   local   = build_local_map(observations)              // local_mapping/: fuse returns into features
 //   poses   = align(global map, local)                   // relocation/align.h: feature-pair search
 //   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
-//   if result explains too few returns:
-//     poses += relocate(observations of the last frame)  // the interpretation tree, one scan
+//   while result explains too few returns, for up to 2 frames (the last, then the fullest):
+//     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
 //   if result still explains too few returns:
 //     result = relocate(observations, seeds = poses)     // the whole tree, bounded by the seeds
@@ -35,15 +35,20 @@ struct SegmentConfig {
   // local map is not used).
   bool use_local_map = true;
   // When the best aligned pose explains less than this share of the segment's returns (or
-  // there is none), the interpretation tree over the last frame's returns (a single scan) adds
-  // its poses, verified with the aligned ones by all the segment's returns. On the simulated
+  // there is none), the interpretation tree over one frame's returns (a single scan) adds its
+  // poses, verified with the aligned ones by all the segment's returns (see scan_frames). On the simulated
   // drives the truth explains 77-88 % of a 10-frame window and the wrong places the local map
   // proposes 50-69 %. 0: only when the aligned poses leave no solution at all.
   double scan_below = 0.75;
+  // Frames whose own search (a single scan) may add poses that way, one at a time until the
+  // best pose explains scan_below: the last frame, then the others with the most returns
+  // first. (A corridor window whose last frame alone fits a wrong place needed the whole
+  // tree, 11 s, before.)
+  int scan_frames = 2;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;
-  // When the best verified pose, the last frame's search's included, still explains less than
+  // When the best verified pose, the frames' searches' included, still explains less than
   // this share of the segment's returns (or there is none), the hypotheses are not trusted: the
   // interpretation tree searches every return, seeded with them (Relocator::relocate with
   // seeds). Real sonar (sparse, cluttered returns, few features fused) needs it;
