@@ -237,6 +237,9 @@ class Builder {
       const auto [votes, index] = queue_.top();
       queue_.pop();
       Hypothesis h = hypotheses_[index];
+      // Its proposing pair already explained: a stronger feature has those returns (a
+      // 40-frame window queues ~4700 hypotheses for ~25 features; refitting each cost 2/3 of
+      // the local map's time).
       if (assigned_[h.pair[0]] || assigned_[h.pair[1]]) continue;
       const std::vector<int> support = classify(h);
       const int count = int(support.size());

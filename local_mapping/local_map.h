@@ -10,6 +10,7 @@
 //                whose sensors are near (adjacent sonars, nearby frames)
 //   votes      = rays near the pair that agree with each hypothesis
 //   repeat, strongest hypothesis first (lazy greedy over the votes):
+//     skip     = if either ray of its proposing pair is already explained (by a stronger one)
 //     support  = all unassigned rays that agree with it
 //     classify = fit plane and point models to the support; keep the one more rays agree
 //                with (ties: the smaller rms); points seen from a wide arc also try a circle

@@ -1,6 +1,7 @@
 #include "pipeline/segment_relocation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <vector>
@@ -37,6 +38,12 @@ std::vector<std::vector<Observation>> scan_frames(std::span<const Observation> o
   std::stable_sort(frames.begin() + 1, frames.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   frames.resize(std::min<std::size_t>(frames.size(), std::max(0, count)));
   return frames;
+}
+
+// Within the clustering tolerances, doubled: a scan's pose against one refined by a segment.
+bool same_place(const Pose2& a, const Pose2& b, const RelocationConfig& c) {
+  return std::abs(a.x - b.x) <= 2.0 * c.cluster_xy && std::abs(a.y - b.y) <= 2.0 * c.cluster_xy &&
+         std::abs(wrap_angle(a.theta - b.theta)) <= 2.0 * c.cluster_theta;
 }
 
 void add(SearchStats& total, const SearchStats& s) {
@@ -90,6 +97,10 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     tally(result);
     result = relocator_.verify(observations, poses, segment_.heading_tolerance);
     if (result.solutions.empty()) result.solutions = scan.solutions;
+    // The frame's own search found the best pose too: more frames would only confirm it.
+    if (std::any_of(scan.solutions.begin(), scan.solutions.end(),
+                    [&](const Solution& s) { return same_place(s.pose, result.solutions.front().pose, relocator_.config()); }))
+      break;
   }
   // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses.
   if (segment_.search_below > 0.0 && !explains(result, segment_.search_below) && time_left()) {
