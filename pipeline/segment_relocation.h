@@ -8,6 +8,7 @@
 //   while result explains too few returns, for up to 2 frames (the last, then the fullest):
 //     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
+//     stop if that frame's search found result's best pose too
 //   if result still explains too few returns:
 //     result = relocate(observations, seeds = poses)     // the whole tree, bounded by the seeds
 //
@@ -16,9 +17,10 @@
 // milliseconds. A single scan's search adds the hypotheses a poor local map misses (open
 // spaces, few walls in range), and the whole tree those that neither finds (real sonar's
 // sparse, cluttered returns). Each stage is paid for only when the one before explains less
-// than a share of the returns (`scan_below`, `search_below`). The returns of the whole segment decide between the
-// hypotheses and refine them, so the reported pose, its match count and its ranking mean what
-// they mean for a single scan. A single frame is relocated by the search directly.
+// than a share of the returns (`scan_below`, `search_below`). The returns of the whole
+// segment decide between the hypotheses and refine them, so the reported pose, its match count
+// and its ranking mean what they mean for a single scan. A single frame is relocated by the
+// search directly.
 #include <span>
 
 #include "local_mapping/config.h"
