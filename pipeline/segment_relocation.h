@@ -5,7 +5,7 @@
 //   local   = build_local_map(observations)              // local_mapping/: fuse returns into features
 //   poses   = align(global map, local)                   // relocation/align.h: feature-pair search
 //   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
-//   while result explains too few returns, for up to 2 frames (the last, then the fullest):
+//   while result explains too few returns, for up to scan_frames frames (the last, then the fullest):
 //     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
 //     stop if that frame's search found result's best pose too
@@ -44,9 +44,11 @@ struct SegmentConfig {
   double scan_below = 0.75;
   // Frames whose own search (a single scan) may add poses that way, one at a time until the
   // best pose explains scan_below: the last frame, then the others with the most returns
-  // first. (A corridor window whose last frame alone fits a wrong place needed the whole
-  // tree, 11 s, before.)
-  int scan_frames = 2;
+  // first. 2 serves a simulated corridor window whose last frame alone fits a wrong place (the
+  // whole tree, 11 s, otherwise), but on real CSAIL sonar a second frame's wrong pose
+  // explaining half the returns kept the whole tree from finding the truth (15/20 -> 14/20 at
+  // W=10), so the default is the last frame only.
+  int scan_frames = 1;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;
