@@ -1,6 +1,7 @@
 #include "local_mapping/local_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
@@ -18,7 +19,7 @@ struct Hypothesis {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   double radius = 0.0;
   double rms = 0.0;
-  int pair[2] = {-1, -1};  // the two rays that proposed it
+  std::array<int, 2> pair = {-1, -1};  // the two rays that proposed it
 };
 
 bool agrees(const Hypothesis& h, const Ray& r, double cos_half) {
@@ -100,14 +101,14 @@ class Builder {
         Line lines[2];
         for (int t = 0, n = common_tangents(a, b, lines); t < n; ++t) {
           Hypothesis h;
-          h.pair[0] = i, h.pair[1] = j;
+          h.pair = {i, j};
           h.line = lines[t];
           if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near);
         }
         Eigen::Vector2d points[2];
         for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
           Hypothesis h;
-          h.pair[0] = i, h.pair[1] = j;
+          h.pair = {i, j};
           h.plane = false;
           h.p = points[t];
           if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near);
@@ -240,8 +241,10 @@ class Builder {
       // Its proposing pair already explained: a stronger feature has those returns (a
       // 40-frame window queues ~4700 hypotheses for ~25 features; refitting each cost 2/3 of
       // the local map's time).
-      if (assigned_[h.pair[0]] || assigned_[h.pair[1]]) continue;
+      const std::array<int, 2> pair = h.pair;
+      if (assigned_[pair[0]] || assigned_[pair[1]]) continue;
       const std::vector<int> support = classify(h);
+      h.pair = pair;  // classify may have swapped in the other model, proposed by the same pair
       const int count = int(support.size());
       if (count < config_.min_support || view_baseline(support) < config_.min_view_baseline ||
           normalized_rms(h, support) > config_.max_normalized_rms)
