@@ -34,7 +34,7 @@ po::options_description RelocationOptions::describe() {
       ("threads", po::value(&c_.threads)->default_value(c_.threads), "threads (0: all cores); the result is the same for any count")
       ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
       ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
-      ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way, the one with the most returns first")
+      ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
       ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)");
   return d;

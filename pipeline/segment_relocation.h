@@ -5,7 +5,8 @@
 //   local   = build_local_map(observations)              // local_mapping/: fuse returns into features
 //   poses   = align(global map, local)                   // relocation/align.h: feature-pair search
 //   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
-//   while result explains too few returns, for up to scan_frames frames (the last, then the fullest):
+//   while result explains too few returns, for up to scan_frames frames
+//   (the last, then the fullest):
 //     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
 //     stop if that frame's search found result's best pose too
@@ -38,9 +39,9 @@ struct SegmentConfig {
   bool use_local_map = true;
   // When the best aligned pose explains less than this share of the segment's returns (or
   // there is none), the interpretation tree over one frame's returns (a single scan) adds its
-  // poses, verified with the aligned ones by all the segment's returns (see scan_frames). On the simulated
-  // drives the truth explains 77-88 % of a 10-frame window and the wrong places the local map
-  // proposes 50-69 %. 0: only when the aligned poses leave no solution at all.
+  // poses, verified with the aligned ones by all the segment's returns (see scan_frames). On
+  // the simulated drives the truth explains 77-88 % of a 10-frame window and the wrong places
+  // the local map proposes 50-69 %. 0: only when the aligned poses leave no solution at all.
   double scan_below = 0.75;
   // Frames whose own search (a single scan) may add poses that way, one at a time until the
   // best pose explains scan_below: the last frame, then the others with the most returns
