@@ -31,14 +31,17 @@ Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, d
     box.extend(c + Eigen::Vector2d::Constant(r1));
     return box;
   }
-  auto at = [&](double r, double a) { return Eigen::Vector2d(c + r * Eigen::Vector2d(std::cos(a), std::sin(a))); };
+  const Eigen::Vector2d u0(std::cos(a0), std::sin(a0)), u1(std::cos(a1), std::sin(a1));
   for (double r : {r0, r1}) {
-    box.extend(at(r, a0));
-    box.extend(at(r, a1));
+    box.extend(c + r * u0);
+    box.extend(c + r * u1);
   }
   // The outer arc's extreme points: bearings that are multiples of 90 degrees inside [a0, a1].
   const double quarter = 0.5 * std::numbers::pi;
-  for (double a = std::ceil(a0 / quarter) * quarter; a <= a1; a += quarter) box.extend(at(r1, a));
+  const Eigen::Vector2d axes[4] = {{1.0, 0.0}, {0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}};
+  for (double k = std::ceil(a0 / quarter); k * quarter <= a1; k += 1.0) {
+    box.extend(c + r1 * axes[static_cast<int>(std::fmod(std::fmod(k, 4.0) + 4.0, 4.0))]);
+  }
   return box;
 }
 

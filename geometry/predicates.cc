@@ -1,6 +1,7 @@
 #include "geometry/predicates.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <algorithm>
 
 namespace echoloc::detail {
 namespace {
@@ -13,12 +14,16 @@ Point cgal(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 }  // namespace
 
-int orientation(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+int exact_orientation(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
   return static_cast<int>(CGAL::orientation(cgal(p), cgal(q), cgal(r)));
 }
 
 bool segments_intersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                         const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+  // Disjoint bounding boxes (exact comparisons) share no point.
+  if (std::max(a.x(), b.x()) < std::min(c.x(), d.x()) || std::max(c.x(), d.x()) < std::min(a.x(), b.x()) ||
+      std::max(a.y(), b.y()) < std::min(c.y(), d.y()) || std::max(c.y(), d.y()) < std::min(a.y(), b.y()))
+    return false;
   return CGAL::do_intersect(Segment(cgal(a), cgal(b)), Segment(cgal(c), cgal(d)));
 }
 

@@ -180,9 +180,29 @@ bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int
 }
 
 void Scene::query(const Eigen::AlignedBox2d& box, std::vector<int>& out) const {
+  query_cells(box, [](const Eigen::AlignedBox2d&) { return true; }, out);
+}
+
+void Scene::query(const Eigen::AlignedBox2d& box, const Eigen::Vector2d& centre, double r0, double r1,
+                  std::vector<int>& out) const {
+  // A cell reaches the ring if its nearest point is within r1 and its farthest beyond r0 (with
+  // a nanometre of slack: a target on a cell's edge may be filed in either neighbour).
+  const double near2 = (r1 + 1e-9) * (r1 + 1e-9), far2 = std::max(0.0, r0 - 1e-9) * std::max(0.0, r0 - 1e-9);
+  query_cells(
+      box,
+      [&](const Eigen::AlignedBox2d& cell) {
+        const Eigen::Vector2d nearest = centre.cwiseMax(cell.min()).cwiseMin(cell.max());
+        const Eigen::Vector2d farthest = (centre - cell.min()).cwiseAbs().cwiseMax((centre - cell.max()).cwiseAbs());
+        return (nearest - centre).squaredNorm() <= near2 && farthest.squaredNorm() >= far2;
+      },
+      out);
+}
+
+template <class Keep>
+void Scene::query_cells(const Eigen::AlignedBox2d& box, Keep keep, std::vector<int>& out) const {
   const Index& ix = *index_;
   const std::size_t first = out.size();
-  ix.for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
+  ix.for_cells(box, keep,
                [&](int c) { out.insert(out.end(), ix.items.begin() + ix.start[c], ix.items.begin() + ix.start[c + 1]); });
   std::sort(out.begin() + first, out.end());
   out.erase(std::unique(out.begin() + first, out.end()), out.end());

@@ -33,7 +33,16 @@ class Scene {
   // Appends the indices of all targets that may touch `box` (a superset), sorted and unique.
   void query(const Eigen::AlignedBox2d& box, std::vector<int>& out) const;
 
+  // As query(box), keeping only the cells that reach the ring r0 <= |x - centre| <= r1: the
+  // targets that may touch the part of `box` at those distances from `centre` (a superset).
+  // A return's candidates: the box of its annular sector, then the ring, which discards the
+  // cells a thin ring of range tolerance leaves inside or outside it.
+  void query(const Eigen::AlignedBox2d& box, const Eigen::Vector2d& centre, double r0, double r1,
+             std::vector<int>& out) const;
+
  private:
+  template <class Keep>
+  void query_cells(const Eigen::AlignedBox2d& box, Keep keep, std::vector<int>& out) const;
   struct Index;
   std::shared_ptr<const Index> index_;
 };

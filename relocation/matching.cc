@@ -43,10 +43,15 @@ void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingIn
   out.clear();
   const double half = 0.5 * config_.beta, re = config_.range_tolerance;
   const double axis = robot.pose.theta + e.heading;
-  const double spread = h.bounded() ? half + std::max(std::abs(h.lo), std::abs(h.hi)) : std::numbers::pi;
+  // Reflection points whose bearing some heading in h puts within beta/2 of the axis (Eq. 3.2),
+  // at ranges within r_e of R (Eq. 3.3).
+  const double a0 = h.bounded() ? axis + h.lo - half : axis - std::numbers::pi;
+  const double a1 = h.bounded() ? axis + h.hi + half : axis + std::numbers::pi;
+  const double r0 = std::max(0.0, e.range - re), r1 = e.range + re;
+  const Eigen::Vector2d s = robot.sensor(e);
   thread_local std::vector<int> near;
   near.clear();
-  scene_.query(sector_box(robot.sensor(e), std::max(0.0, e.range - re), e.range + re, axis - spread, axis + spread), near);
+  scene_.query(sector_box(s, r0, r1, a0, std::max(a0, a1)), s, r0, r1, near);
   Candidate c;
   for (int t : near) {
     if (config_.unique_features &&

@@ -360,5 +360,46 @@ TEST(SceneQuery, SupersetOfTargetsTouchingABox) {
   EXPECT_TRUE(none.empty());
 }
 
+// The ring query: a subset of the box query holding every target with a point in the box at a
+// distance from the centre within [r0, r1] (sampled along each target).
+TEST(SceneQuery, RingKeepsTargetsAtItsDistances) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> coord(0, 60), len(0.2, 6), ang(-kPi, kPi), radius(0, 12), width(0, 0.5);
+  std::vector<Target> targets;
+  for (int k = 0; k < 200; ++k) {
+    const V a(coord(rng), coord(rng));
+    const double t = ang(rng);
+    targets.push_back(Target::plane(a, a + len(rng) * V(std::cos(t), std::sin(t))));
+  }
+  for (int k = 0; k < 20; ++k) targets.push_back(Target::corner(V(coord(rng), coord(rng))));
+  const Scene scene(targets);
+  std::size_t in_box = 0, in_ring = 0, hits = 0;
+  for (int q = 0; q < 300; ++q) {
+    const V c(coord(rng), coord(rng));
+    const double r0 = radius(rng), r1 = r0 + width(rng);
+    const Eigen::AlignedBox2d box(c - V::Constant(r1), c + V::Constant(r1));
+    std::vector<int> all, ring;
+    scene.query(box, all);
+    scene.query(box, c, r0, r1, ring);
+    EXPECT_TRUE(std::includes(all.begin(), all.end(), ring.begin(), ring.end())) << q;
+    for (int k = 0; k < static_cast<int>(targets.size()); ++k) {
+      const Target& t = targets[k];
+      bool touches_ring = false;
+      for (int s = 0; s <= 200 && !touches_ring; ++s) {
+        const V x = t.type == TargetType::Plane ? V(t.a + (t.b - t.a) * (s / 200.0)) : t.a;
+        const double d = (x - c).norm();
+        touches_ring = box.contains(x) && d >= r0 && d <= r1;
+      }
+      if (!touches_ring) continue;
+      ++hits;
+      EXPECT_TRUE(std::binary_search(ring.begin(), ring.end(), k)) << "query " << q << " missed target " << k;
+    }
+    in_box += all.size();
+    in_ring += ring.size();
+  }
+  EXPECT_GT(hits, 50u);              // the rings did cross targets
+  EXPECT_LT(in_ring, in_box * 3 / 4);  // and discarded cells the box alone keeps
+}
+
 }  // namespace
 }  // namespace echoloc

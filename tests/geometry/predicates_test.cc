@@ -1,0 +1,66 @@
+// The exact predicates under the sonar model (geometry/predicates.h): the floating-point filter
+// of orientation() must agree with CGAL's exact predicate, also where the determinant is lost
+// in rounding; and the annular sector's bounding box (geometry/distances.h).
+#include "geometry/predicates.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "geometry/distances.h"
+
+namespace echoloc {
+namespace {
+
+using V = Eigen::Vector2d;
+
+TEST(Orientation, FilterAgreesWithTheExactPredicate) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-100, 100), unit(0, 1);
+  int naive_wrong = 0;  // cases where the plain rounded determinant gets the sign wrong
+  for (int k = 0; k < 20000; ++k) {
+    const V p(coord(rng), coord(rng)), q(coord(rng), coord(rng));
+    // r on the line pq up to a few ulps (near-degenerate: the filter must defer), or anywhere.
+    const V r = k % 2 ? V(p + unit(rng) * (q - p)) : V(coord(rng), coord(rng));
+    const V nudged = r + (k % 4 < 2 ? 0.0 : 1e-14) * V(1, -1);
+    for (const V& x : {r, nudged}) {
+      const int exact = detail::exact_orientation(p, q, x);
+      ASSERT_EQ(detail::orientation(p, q, x), exact) << k;
+      const double det = (q.x() - p.x()) * (x.y() - p.y()) - (q.y() - p.y()) * (x.x() - p.x());
+      naive_wrong += (det > 0) - (det < 0) != exact;
+    }
+  }
+  // Exactly collinear points, where the rounded determinant may have either sign.
+  EXPECT_EQ(detail::orientation(V(0.1, 0.1), V(0.3, 0.3), V(0.7, 0.7)), 0);
+  EXPECT_EQ(detail::orientation(V(0, 0), V(1, 0), V(2, 1e-300)), 1);
+  EXPECT_EQ(detail::orientation(V(0, 0), V(1, 0), V(2, -1e-300)), -1);
+  EXPECT_GT(naive_wrong, 100);  // the near-degenerate cases were hard ones
+}
+
+TEST(SectorBox, HoldsTheSectorAndTouchesIt) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-20, 20), radius(0, 10), angle(-10, 10), span(0, 7), unit(0, 1);
+  for (int k = 0; k < 500; ++k) {
+    const V c(coord(rng), coord(rng));
+    const double r0 = radius(rng), r1 = r0 + radius(rng), a0 = angle(rng), a1 = a0 + span(rng);
+    const Eigen::AlignedBox2d box = sector_box(c, r0, r1, a0, a1);
+    Eigen::AlignedBox2d sampled;
+    for (int s = 0; s <= 400; ++s) {
+      const double a = a0 + (a1 - a0) * s / 400.0;
+      for (double r : {r0, r0 + unit(rng) * (r1 - r0), r1}) {  // the extremes lie on the arcs
+        const V x = c + r * V(std::cos(a), std::sin(a));
+        sampled.extend(x);
+        ASSERT_TRUE(box.exteriorDistance(x) < 1e-9) << k;
+      }
+    }
+    // Tight: no side lies beyond the sector by more than the sampling's sag.
+    const double sag = r1 * (1.0 - std::cos(0.5 * (a1 - a0) / 400.0)) + 1e-9;
+    EXPECT_LE((box.min() - sampled.min()).cwiseAbs().maxCoeff(), sag) << k;
+    EXPECT_LE((box.max() - sampled.max()).cwiseAbs().maxCoeff(), sag) << k;
+  }
+}
+
+}  // namespace
+}  // namespace echoloc
