@@ -125,6 +125,55 @@ bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Fa
   return locus_distance(locus(e1, f1), locus(e2, f2)) <= spacing + 2.0 * config.range_tolerance;
 }
 
+// A plane face seen along its normal n from u along it (u in [0, L] from p towards q) at range
+// v: the path to the foot is blocked by any wall crossing it farther than the 1 cm next to the
+// foot that occlusion tests leave out. Between consecutive breakpoints (the walls' ends, in u),
+// a wall either spans the whole interval or none of it, and one spanning it everywhere at
+// v >= 2 cm blocks every path longer than its farther end: the interval's bound is the least
+// such end. The face's clearance is the largest bound (walls ignored only raise it: still an
+// upper bound). Cylinders are ignored as walls.
+double face_clearance(const Scene& scene, const Face& f, double limit) {
+  if (!f.is_plane()) return limit;
+  const Eigen::Vector2d along = f.q - f.p;
+  const double length = along.norm();
+  const Eigen::Vector2d d = along / length;
+  Eigen::AlignedBox2d box(f.p);
+  for (const Eigen::Vector2d& x : {f.q, Eigen::Vector2d(f.p + limit * f.n), Eigen::Vector2d(f.q + limit * f.n)}) box.extend(x);
+  std::vector<int> near;
+  scene.query(box, near);
+  struct Wall {
+    double u0, v0, u1, v1;  // ends in (along, normal) coordinates, u0 <= u1
+  };
+  std::vector<Wall> walls;
+  std::vector<double> breaks{0.0, length};
+  for (int t : near) {
+    const Target& w = scene.targets()[t];
+    if (t == f.target || w.type != TargetType::Plane || !w.occludes()) continue;
+    Wall x{(w.a - f.p).dot(d), (w.a - f.p).dot(f.n), (w.b - f.p).dot(d), (w.b - f.p).dot(f.n)};
+    if (x.u0 > x.u1) std::swap(x.u0, x.u1), std::swap(x.v0, x.v1);
+    if (x.u1 <= 0.0 || x.u0 >= length || x.u1 - x.u0 < 1e-9) continue;  // beside the face, or along its normal
+    walls.push_back(x);
+    for (double u : {x.u0, x.u1})
+      if (u > 0.0 && u < length) breaks.push_back(u);
+  }
+  std::sort(breaks.begin(), breaks.end());
+  double most = 0.0;
+  for (std::size_t k = 0; k + 1 < breaks.size() && most < limit; ++k) {
+    const double a = breaks[k], b = breaks[k + 1];
+    if (b <= a) continue;  // a repeated break: its point belongs to the neighbouring intervals
+    double bound = limit;
+    for (const Wall& x : walls) {
+      if (x.u0 > a || x.u1 < b) continue;  // does not span [a, b] (exact: the breaks are its ends)
+      const auto v = [&](double u) { return x.v0 + (x.v1 - x.v0) * (u - x.u0) / (x.u1 - x.u0); };
+      const double va = v(a), vb = v(b);
+      if (std::min(va, vb) >= 0.02) bound = std::min(bound, std::max(va, vb));
+    }
+    most = std::max(most, bound);
+  }
+  return most;
+}
+
+
 namespace {
 
 // Headings as unit vectors (cos, sin) so the trial heading needs no trigonometry: products

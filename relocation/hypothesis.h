@@ -40,6 +40,12 @@ std::vector<Face> make_faces(const Scene& scene);
 // Smallest distance between the two targets' shapes (segments, points, circle surfaces).
 double face_distance(const Face& a, const Face& b);
 
+// Unary constraint (a face's visibility region): an upper bound on the range at which any
+// sensor can see plane face f, every perpendicular from f being blocked by a wall nearer than
+// that (Scene::occluded's sense); at most `limit`, which is also the answer for corners, edges
+// and cylinders. A return of range R cannot come from f if R - r_e exceeds it.
+double face_clearance(const Scene& scene, const Face& f, double limit);
+
 // An observation prepared for the search.
 struct Echo {
   Eigen::Vector2d s{0, 0};  // sensor position in the robot frame

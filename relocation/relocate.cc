@@ -88,6 +88,15 @@ Relocator::Relocator(Scene scene, const RelocationConfig& config)
   for (int f = 0; f < static_cast<int>(faces_.size()); ++f) faces_of_[faces_[f].target].push_back(f);
   neighbours_.resize(faces_.size());
   built_ = std::make_unique<std::once_flag[]>(faces_.size());
+  clearance_.resize(faces_.size());
+  cleared_ = std::make_unique<std::once_flag[]>(faces_.size());
+}
+
+float Relocator::clearance(int f) const {
+  std::call_once(cleared_[f], [&] {
+    clearance_[f] = static_cast<float>(face_clearance(scene_, faces_[f], config_.max_range + config_.range_tolerance) + 1e-6);
+  });
+  return clearance_[f];
 }
 
 const Relocator::Neighbours& Relocator::neighbours(int f) const {
@@ -104,9 +113,11 @@ const Relocator::Neighbours& Relocator::neighbours(int f) const {
       for (int g : faces_of_[target]) {
         if (g == f && faces_[f].is_plane()) continue;  // one face twice: parallel lines, no pose
         const double d = face_distance(faces_[f], faces_[g]);
-        if (d <= reach_) list.emplace_back(static_cast<float>(d), g);
+        if (d <= reach_) list.push_back({static_cast<float>(d), clearance(g), g});
       }
-    std::sort(list.begin(), list.end());
+    std::sort(list.begin(), list.end(), [](const Neighbour& a, const Neighbour& b) {
+      return a.distance < b.distance || (a.distance == b.distance && a.face < b.face);
+    });
   });
   return neighbours_[f];
 }
@@ -262,12 +273,15 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
         const Echo& e1 = frame[i];
         const Echo& e2 = frame[j];
         const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
+        // Unary constraint: a face blocked nearer than the range minus r_e cannot have made it.
+        const double r1 = e1.range - config_.range_tolerance, r2 = e2.range - config_.range_tolerance;
         for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
+          if (r1 > clearance(p)) continue;
           const Neighbours& near = neighbours(p);
-          for (const auto& [distance, q] : near) {
+          for (const auto& [distance, clear, q] : near) {
             if (distance > reach) break;
             ++result.stats.pairings;
-            if (!binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
+            if (r2 > clear || !binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
             ++result.stats.constraint_passed;
             TrialPose trials[2];
             const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);

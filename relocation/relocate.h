@@ -71,10 +71,18 @@ class Relocator {
  private:
   struct Search;
 
-  using Neighbours = std::vector<std::pair<float, int>>;  // float: half the memory
+  struct Neighbour {
+    float distance;   // between the two faces' shapes (float: less memory)
+    float clearance;  // the neighbour's clearance(face)
+    int face;
+  };
+  using Neighbours = std::vector<Neighbour>;
 
   // Face f's neighbours, built on first use (thread-safe).
   const Neighbours& neighbours(int f) const;
+  // face_clearance(f) up to max_range + r_e (rounded up to float), built on first use
+  // (thread-safe).
+  float clearance(int f) const;
 
   Scene scene_;
   RelocationConfig config_;
@@ -84,6 +92,8 @@ class Relocator {
   // neighbours_[f]: (distance between shapes, face) for faces within reach_, nearest first.
   mutable std::vector<Neighbours> neighbours_;
   mutable std::unique_ptr<std::once_flag[]> built_;
+  mutable std::vector<float> clearance_;
+  mutable std::unique_ptr<std::once_flag[]> cleared_;
 };
 
 }  // namespace echoloc

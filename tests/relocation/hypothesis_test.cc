@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <numbers>
 #include <string>
 
@@ -310,6 +311,66 @@ TEST(BinaryConstraints, DistanceSlackIsTheSensorSpacingPlusTwiceRangeTolerance) 
     const auto faces = make_faces(scene);
     EXPECT_EQ(binary_constraints(e[0], faces[0], e[1], faces[1], config), gap <= spacing + 0.1) << gap;
   }
+}
+
+}  // namespace
+}  // namespace echoloc
+
+namespace echoloc {
+namespace {
+
+// The unary constraint: in a 3 m wide corridor a wall is seen from at most 3 m (the opposite
+// wall blocks every perpendicular), except through a doorway in that wall.
+TEST(FaceClearance, CorridorWidthAndADoorway) {
+  const V a(0, 0), b(20, 0), c(20, 3), d(0, 3);
+  const Scene closed({Target::plane(a, b, FreeSide::Left), Target::plane(c, d, FreeSide::Left)});
+  const Scene door({Target::plane(a, b, FreeSide::Left), Target::plane(c, V(12, 3), FreeSide::Left),
+                    Target::plane(V(11, 3), d, FreeSide::Left)});
+  const auto floor_face = [](const Scene& s) {
+    for (const Face& f : make_faces(s))
+      if (f.target == 0) return f;
+    return Face{};
+  };
+  EXPECT_NEAR(face_clearance(closed, floor_face(closed), 10.0), 3.0, 1e-9);
+  EXPECT_DOUBLE_EQ(face_clearance(door, floor_face(door), 10.0), 10.0);  // through the 1 m doorway
+  // Points, corners and cylinders are not bounded.
+  const Scene pillar({Target::cylinder(V(0, 0), 0.2), Target::plane(V(-5, 1), V(5, 1))});
+  for (const Face& f : make_faces(pillar)) {
+    if (!f.is_plane()) {
+      EXPECT_DOUBLE_EQ(face_clearance(pillar, f, 7.0), 7.0);
+    }
+  }
+}
+
+// Soundness against the sonar model's own occlusion test: for random walls, any sensor that
+// sees a face along its perpendicular (unoccluded, on the face's side) is within its clearance.
+TEST(FaceClearance, NeverBelowAnUnoccludedPerpendicular) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> coord(0, 20), len(0.5, 8), ang(-kPi, kPi), unit01(0, 1), range(0.05, 10);
+  int seen = 0, bounded = 0;
+  for (int scene_k = 0; scene_k < 20; ++scene_k) {
+    std::vector<Target> walls;
+    for (int k = 0; k < 40; ++k) {
+      const V p(coord(rng), coord(rng));
+      // Mostly axis-aligned, as in buildings, some at any angle.
+      const double t = k % 3 ? std::round(ang(rng) / (kPi / 2)) * (kPi / 2) : ang(rng);
+      walls.push_back(Target::plane(p, p + len(rng) * unit(t)));
+    }
+    const Scene scene(walls);
+    for (const Face& f : make_faces(scene)) {
+      const double clearance = face_clearance(scene, f, 10.0);
+      bounded += clearance < 10.0;
+      for (int k = 0; k < 30; ++k) {
+        const V foot = f.p + unit01(rng) * (f.q - f.p);
+        const V sensor = foot + range(rng) * f.n;
+        if (scene.occluded(sensor, foot, f.target)) continue;
+        ++seen;
+        ASSERT_LE((sensor - foot).norm(), clearance + 1e-9) << "scene " << scene_k << " face of target " << f.target;
+      }
+    }
+  }
+  EXPECT_GT(seen, 1000);    // many perpendiculars were clear
+  EXPECT_GT(bounded, 200);  // and many faces were bounded below the limit
 }
 
 }  // namespace
