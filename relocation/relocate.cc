@@ -113,11 +113,12 @@ const Relocator::Neighbours& Relocator::neighbours(int f) const {
       for (int g : faces_of_[target]) {
         if (g == f && faces_[f].is_plane()) continue;  // one face twice: parallel lines, no pose
         const double d = face_distance(faces_[f], faces_[g]);
-        if (d <= reach_) list.push_back({static_cast<float>(d), clearance(g), g});
+        if (d <= reach_) {
+          list.emplace_back(static_cast<float>(d), g);
+          clearance(g);  // computed before the list is published (call_once orders the writes)
+        }
       }
-    std::sort(list.begin(), list.end(), [](const Neighbour& a, const Neighbour& b) {
-      return a.distance < b.distance || (a.distance == b.distance && a.face < b.face);
-    });
+    std::sort(list.begin(), list.end());
   });
   return neighbours_[f];
 }
@@ -278,10 +279,10 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
         for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
           if (r1 > clearance(p)) continue;
           const Neighbours& near = neighbours(p);
-          for (const auto& [distance, clear, q] : near) {
+          for (const auto& [distance, q] : near) {
             if (distance > reach) break;
             ++result.stats.pairings;
-            if (r2 > clear || !binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
+            if (r2 > clearance_[q] || !binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
             ++result.stats.constraint_passed;
             TrialPose trials[2];
             const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);

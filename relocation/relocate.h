@@ -71,14 +71,10 @@ class Relocator {
  private:
   struct Search;
 
-  struct Neighbour {
-    float distance;   // between the two faces' shapes (float: less memory)
-    float clearance;  // the neighbour's clearance(face)
-    int face;
-  };
-  using Neighbours = std::vector<Neighbour>;
+  using Neighbours = std::vector<std::pair<float, int>>;  // float: half the memory
 
-  // Face f's neighbours, built on first use (thread-safe).
+  // Face f's neighbours, built on first use (thread-safe), and their clearances with them:
+  // clearance_[g] may be read directly for every face g in the list.
   const Neighbours& neighbours(int f) const;
   // face_clearance(f) up to max_range + r_e (rounded up to float), built on first use
   // (thread-safe).
