@@ -3,7 +3,7 @@
 // Leonard, IEEE PAMI 22(9), 2000): find the robot pose from sonar returns and a feature map
 // with no prior, by hypothesize and test over an interpretation tree.
 //
-//   candidates = pairings of two returns with two targets      // step 1 + binary constraints
+//   candidates = pairings of two returns with two targets      // step 1 + unary, binary constraints
 //   poses      = generate_locations(candidates)                // 0-2 per pairing, trial heading
 //   poses      = keep_feasible(poses)                          // step 2: Eq. 3.2, occlusion
 //   scored     = match_remaining(poses)                        // step 3: Eq. 3.3
