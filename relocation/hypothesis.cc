@@ -173,7 +173,6 @@ double face_clearance(const Scene& scene, const Face& f, double limit) {
   return most;
 }
 
-
 namespace {
 
 // Headings as unit vectors (cos, sin) so the trial heading needs no trigonometry: products

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <map>
 #include <cmath>
 #include <thread>
@@ -94,7 +95,10 @@ Relocator::Relocator(Scene scene, const RelocationConfig& config)
 
 float Relocator::clearance(int f) const {
   std::call_once(cleared_[f], [&] {
-    clearance_[f] = static_cast<float>(face_clearance(scene_, faces_[f], config_.max_range + config_.range_tolerance) + 1e-6);
+    const double clearance = face_clearance(scene_, faces_[f], config_.max_range + config_.range_tolerance);
+    float rounded = static_cast<float>(clearance);
+    if (rounded < clearance) rounded = std::nextafter(rounded, std::numeric_limits<float>::infinity());
+    clearance_[f] = rounded;
   });
   return clearance_[f];
 }

@@ -76,7 +76,7 @@ class Relocator {
   // Face f's neighbours, built on first use (thread-safe), and their clearances with them:
   // clearance_[g] may be read directly for every face g in the list.
   const Neighbours& neighbours(int f) const;
-  // face_clearance(f) up to max_range + r_e (rounded up to float), built on first use
+  // face_clearance(f) up to max_range + r_e, rounded up to a float, built on first use
   // (thread-safe).
   float clearance(int f) const;
 
