@@ -51,7 +51,7 @@ void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingIn
   const Eigen::Vector2d s = robot.sensor(e);
   thread_local std::vector<int> near;
   near.clear();
-  scene_.query(sector_box(s, r0, r1, a0, std::max(a0, a1)), s, r0, r1, near);
+  scene_.query(sector_box(s, r0, r1, a0, std::max(a0, a1)), s, r0, r1, near);  // empty h: none passes
   Candidate c;
   for (int t : near) {
     if (config_.unique_features &&

@@ -105,6 +105,7 @@ float Relocator::clearance(int f) const {
 
 const Relocator::Neighbours& Relocator::neighbours(int f) const {
   std::call_once(built_[f], [&] {
+    clearance(f);
     const Target& t = scene_.targets()[faces_[f].target];
     Eigen::AlignedBox2d box(t.a);
     box.extend(t.type == TargetType::Plane ? t.b : t.a);
@@ -281,8 +282,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
         // Unary constraint: a face blocked nearer than the range minus r_e cannot have made it.
         const double r1 = e1.range - config_.range_tolerance, r2 = e2.range - config_.range_tolerance;
         for (int p = 0; p < static_cast<int>(faces_.size()) && result.complete; ++p) {
-          if (r1 > clearance(p)) continue;
           const Neighbours& near = neighbours(p);
+          if (r1 > clearance_[p]) continue;
           for (const auto& [distance, q] : near) {
             if (distance > reach) break;
             ++result.stats.pairings;

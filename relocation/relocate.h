@@ -73,8 +73,8 @@ class Relocator {
 
   using Neighbours = std::vector<std::pair<float, int>>;  // float: half the memory
 
-  // Face f's neighbours, built on first use (thread-safe), and their clearances with them:
-  // clearance_[g] may be read directly for every face g in the list.
+  // Face f's neighbours, built on first use (thread-safe), and the clearances of f and of
+  // every face in the list with them: clearance_[f] and clearance_[g] may then be read directly.
   const Neighbours& neighbours(int f) const;
   // face_clearance(f) up to max_range + r_e, rounded up to a float, built on first use
   // (thread-safe).
