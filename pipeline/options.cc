@@ -35,6 +35,7 @@ po::options_description RelocationOptions::describe() {
       ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
       ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
       ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
+      ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
       ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)");
   return d;
@@ -70,6 +71,7 @@ SegmentConfig RelocationOptions::segment() const {
   s.use_local_map = segment_method_ == "local-map";
   s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
   s.scan_frames = scan_frames_;
+  s.rescan_delta = rescan_delta_;
   s.search_below = search_below_;
   return s;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "geometry/errors.h"
@@ -20,6 +21,7 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
     if (!(share >= 0.0 && share <= 1.0))
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
+  if (segment.rescan_delta < 0) throw ConfigError("rescan_delta must be zero or more");
   return segment;
 }
 
@@ -89,21 +91,32 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   // Stage 2: too little explained, so the interpretation tree over one frame's returns (a
   // single scan, carried into the last frame like every return) adds its poses, verified with
   // the others; the last frame, then the fullest others, until enough is explained.
-  for (const std::vector<Observation>& frame : scan_frames(observations, segment_.scan_frames)) {
-    if (explains(result, segment_.scan_below) || !time_left()) break;
-    const RelocationResult scan = relocator_.relocate(frame, {}, 0.0, until);
+  const auto add_scan = [&](const std::vector<Observation>& frame, std::optional<int> delta) {
+    const RelocationResult scan = relocator_.relocate(frame, {}, 0.0, until, delta);
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
     tally(result);
     result = relocator_.verify(observations, poses, segment_.heading_tolerance);
     if (result.solutions.empty()) result.solutions = scan.solutions;
+    return scan;
+  };
+  const std::vector<std::vector<Observation>> frames = scan_frames(observations, segment_.scan_frames);
+  for (const std::vector<Observation>& frame : frames) {
+    if (explains(result, segment_.scan_below) || !time_left()) break;
+    const RelocationResult scan = add_scan(frame, std::nullopt);
     // The frame's own search found the best pose too: more frames would only confirm it.
     if (std::any_of(scan.solutions.begin(), scan.solutions.end(),
                     [&](const Solution& s) { return same_place(s.pose, result.solutions.front().pose, relocator_.config()); }))
       break;
   }
+  const auto tree_needed = [&] { return segment_.search_below > 0.0 && !explains(result, segment_.search_below); };
+  // Still too little to skip the whole tree: the last frame's search again, its near-best poses
+  // kept too (rescan_delta), for the segment's returns to choose from.
+  if (!frames.empty() && segment_.rescan_delta > relocator_.config().delta && !explains(result, segment_.scan_below) &&
+      tree_needed() && time_left())
+    add_scan(frames.front(), segment_.rescan_delta);
   // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses.
-  if (segment_.search_below > 0.0 && !explains(result, segment_.search_below) && time_left()) {
+  if (tree_needed() && time_left()) {
     tally(result);
     result = relocator_.relocate(observations, poses, segment_.heading_tolerance, until);
   }

@@ -10,6 +10,9 @@
 //     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
 //     stop if that frame's search found result's best pose too
+//   if result explains too few returns to skip the whole tree:
+//     poses += relocate(observations of the last frame, delta = rescan_delta)  // its near-best too
+//     result = verify(observations, poses)
 //   if result still explains too few returns:
 //     result = relocate(observations, seeds = poses)     // the whole tree, bounded by the seeds
 //
@@ -50,6 +53,15 @@ struct SegmentConfig {
   // explaining half the returns kept the whole tree from finding the truth (15/20 -> 14/20 at
   // W=10), so the default is the last frame only.
   int scan_frames = 1;
+  // Before the whole tree, the last frame's search once more, keeping every pose within this
+  // many matches of its best (that search's Delta): a sparse frame's best pose is often a
+  // look-alike place, and the segment's returns can pick the truth among its near-best. The
+  // simulated corridor's window of frames 100-119 (8 returns in the last) found the truth among
+  // the 79 poses of Delta = 1, and 6.8 s of whole tree became 0.2 s; on real CSAIL sonar
+  // (W=10) three windows of 20 skipped the whole tree, the same 15 right. It runs only where the
+  // whole tree would (search_below), after a frame's search (scan_frames, scan_below). 0, or
+  // not above the relocation config's delta: no second search.
+  int rescan_delta = 1;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;

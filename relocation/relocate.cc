@@ -142,10 +142,10 @@ void Relocator::build_index() const {
 // The state of one search: the echoes, the running solution set of Algorithm 1 and the
 // refinements done so far.
 struct Relocator::Search {
-  Search(const Relocator& r, std::span<const Observation> observations)
+  Search(const Relocator& r, std::span<const Observation> observations, int delta)
       : relocator(r), config(r.config_),
         frames(by_frame(make_echoes(observations, config.min_range, config.max_range), observations)),
-        matcher(r.scene_, config), solutions(config.min_matches, config.delta) {
+        matcher(r.scene_, config), solutions(config.min_matches, delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   }
 
@@ -215,7 +215,7 @@ RelocationResult Relocator::verify(std::span<const Observation> observations, st
   // Each pose is matched and refined on its own (its own refinement cache, N at its initial
   // value), so the poses split over threads; their solutions then enter one solution set in
   // pose order. The result is the same for any thread count.
-  const Search shared(*this, observations);
+  const Search shared(*this, observations, config_.delta);
   std::vector<std::vector<Solution>> found(poses.size());
   std::vector<SearchStats> stats(poses.size());
   parallel_for(poses.size(), thread_count(config_.threads), [&](std::size_t k) {
@@ -238,9 +238,10 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
 }
 
 RelocationResult Relocator::relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
-                                     double heading_tolerance, Clock::time_point until) const {
+                                     double heading_tolerance, Clock::time_point until, std::optional<int> delta) const {
+  if (delta && *delta < 0) throw ConfigError("delta must be zero or more");
   until = std::min(until, deadline(Clock::now()));
-  Search search(*this, observations);
+  Search search(*this, observations, delta.value_or(config_.delta));
   const auto& frames = search.frames;
   const auto& echoes = search.echoes;
   SolutionSet& solutions = search.solutions;

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -47,8 +48,11 @@ class Relocator {
   // verify() does, headings trusted to +-heading_tolerance): the seeds' solutions bound the
   // tree from its first pairing, and the result is still the exhaustive search's. The search
   // also stops at `until` (a caller's own deadline, e.g. one segment's), whichever comes first.
+  // `delta` replaces config().delta for this search (>= 0; ConfigError otherwise): a caller that
+  // uses the solutions as hypotheses for more returns to decide keeps the near-best too.
   RelocationResult relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
-                            double heading_tolerance, Clock::time_point until = Clock::time_point::max()) const;
+                            double heading_tolerance, Clock::time_point until = Clock::time_point::max(),
+                            std::optional<int> delta = std::nullopt) const;
 
   // Steps 3-5 only, from given trial poses (hypotheses found another way, e.g. by aligning a
   // local map): each pose's returns are matched, refined and re-matched, pruned by N/Delta,

@@ -302,6 +302,7 @@ std::vector<UsageCase> usage_cases() {
       {"BadSegmentMethod", relocate_args({"--frames", "0:2", "--segment-method", "magic"}), "--segment-method"},
       {"NegativeThreads", relocate_args({"--frame", "0", "--threads", "-1"}), "threads"},
       {"ScanBelowAboveOne", relocate_args({"--frames", "0:2", "--scan-below", "2"}), "scan_below"},
+      {"RescanDeltaNegative", relocate_args({"--frames", "0:2", "--rescan-delta", "-1"}), "rescan_delta"},
       {"SearchBelowNaN", relocate_args({"--frames", "0:2", "--search-below", "nan"}), "search_below"},
       {"LocalMapNoFrames", {"local-map", "--log", kGoodLog, "--out", "@TMP@/l.json"}, "--frames"},
       {"LocalMapFramesOutOfRange", {"local-map", "--log", kGoodLog, "--frames", "0:99", "--out", "@TMP@/l.json"}, "99"},

@@ -101,5 +101,34 @@ TEST(SegmentRelocation, TheResultIsIdenticalForAnyThreadCount) {
   }
 }
 
+TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
+  // The corridor drive's window of frames 100-119: four local features, and a last frame of 8
+  // returns whose best single-scan pose is a look-alike place. Its near-best poses (Delta 1)
+  // hold the truth, which the window's returns pick, so the whole tree (13M pairings, 7 s)
+  // never runs.
+  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  const Pose2 truth = *d.log.frames[119].truth;
+  const std::vector<Observation> obs = observations(d.log, 100, 119);
+  const auto relocate = [&](int rescan_delta, double search_below) {
+    SegmentConfig segment;
+    segment.rescan_delta = rescan_delta;
+    segment.search_below = search_below;
+    return SegmentRelocator(d.map, d.config, segment).relocate(obs);
+  };
+  const auto right = [&](const RelocationResult& r) {
+    return !r.solutions.empty() && std::hypot(r.solutions[0].pose.x - truth.x, r.solutions[0].pose.y - truth.y) <= 0.10 &&
+           std::abs(wrap_angle(r.solutions[0].pose.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
+  };
+  const SegmentConfig defaults;
+  const RelocationResult staged = relocate(defaults.rescan_delta, defaults.search_below);
+  EXPECT_TRUE(right(staged));
+  // Without the near-best poses, the stages before the whole tree end at the look-alike place.
+  const RelocationResult scans_only = relocate(0, 0.0);
+  EXPECT_FALSE(right(scans_only));
+  // The second search of the last frame costs about what the stages before it did (the whole
+  // tree would pair 40 times as many).
+  EXPECT_LT(staged.stats.pairings, 4 * scans_only.stats.pairings);
+}
+
 }  // namespace
 }  // namespace echoloc

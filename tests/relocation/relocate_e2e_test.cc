@@ -2,6 +2,7 @@
 // dropped returns, relocated from scratch; the top solution must be the truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -150,6 +151,34 @@ TEST(RelocateEndToEnd, SeedsBoundTheSearchButDoNotChangeItsAnswer) {
     EXPECT_TRUE(near_pose(seeded.solutions[0].pose, plain.solutions[0].pose, 0.01, 0.5 * kDeg));
     EXPECT_LE(seeded.stats.pairings, plain.stats.pairings);
   }
+}
+
+// A search's own Delta (here 2) keeps its near-best solutions too (realistic sonar in a
+// corridor: multipath and misses leave near-best places): every solution of the config's
+// Delta = 0 is among them, and each has at least best - 2 matches.
+TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
+  const testing::TestScene scene = testing::corridor();
+  const Scene s = make_scene(scene.map);
+  const Relocator relocator(s, RelocationConfig{});
+  const std::vector<Pose2> ring = ring_b21();
+  std::mt19937_64 rng(9);
+  int wider = 0;
+  for (int t = 0; t < 20; ++t) {
+    const Pose2 truth = testing::random_pose(scene, rng);
+    const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig::realistic(), rng));
+    const RelocationResult exact = relocator.relocate(obs);
+    const RelocationResult near = relocator.relocate(obs, {}, 0.0, Relocator::Clock::time_point::max(), 2);
+    if (exact.solutions.empty()) continue;
+    ASSERT_FALSE(near.solutions.empty());
+    EXPECT_EQ(near.solutions[0].matches, exact.solutions[0].matches);
+    for (const Solution& e : exact.solutions)
+      EXPECT_TRUE(std::any_of(near.solutions.begin(), near.solutions.end(),
+                              [&](const Solution& n) { return near_pose(n.pose, e.pose, 0.2, 10 * kDeg); }));
+    for (const Solution& n : near.solutions) EXPECT_GE(n.matches, near.solutions[0].matches - 2);
+    wider += near.solutions.size() > exact.solutions.size();
+  }
+  EXPECT_GE(wider, 3);
+  EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, {}, 0.0, Relocator::Clock::time_point::max(), -1), ConfigError);
 }
 
 }  // namespace
