@@ -66,36 +66,13 @@ bool BearingCost::operator()(const T* pose, T* residual) const {
   return true;
 }
 
-template <class T>
-T robust_residual(const T& r, RobustLoss loss, double a) {
-  using std::abs, std::copysign, std::log1p, std::sqrt;
-  const T s = r * r;
-  switch (loss) {
-    case RobustLoss::None:
-      return r;
-    case RobustLoss::Huber:  // rho(s) = s for s <= a^2, else 2 a sqrt(s) - a^2
-      return s <= T(a * a) ? r : copysign(sqrt(T(2.0 * a) * abs(r) - T(a * a)), r);
-    case RobustLoss::Cauchy:  // rho(s) = a^2 log(1 + s / a^2); r' = r sqrt(rho(s) / s), -> r at 0
-      return s < T(1e-12 * a * a) ? r : r * sqrt(T(a * a) * log1p(s / T(a * a)) / s);
-  }
-  return r;
+ceres::CostFunction* RangeCost::Create(const Echo& e, const ResidualTarget& t, double sigma) {
+  return new ceres::AutoDiffCostFunction<RangeCost, 1, 3>(new RangeCost(e, t, sigma));
 }
 
-ReturnCost::ReturnCost(const Echo& e, const ResidualTarget& t, const RelocationConfig& config)
-    : range_(e, t, config.range_sigma + config.range_sigma_per_metre * e.range),
-      bearing_(e, t, config.beta, config.bearing_sigma, config.angle_sigma),
-      loss_(config.loss),
-      loss_scale_(config.loss_scale) {}
-
-template <class T>
-bool ReturnCost::operator()(const T* pose, T* residual) const {
-  range_(pose, residual);
-  residual[0] = robust_residual(residual[0], loss_, loss_scale_);
-  return bearing_(pose, residual + 1);
-}
-
-ceres::CostFunction* ReturnCost::Create(const Echo& e, const ResidualTarget& t, const RelocationConfig& config) {
-  return new ceres::AutoDiffCostFunction<ReturnCost, 3, 3>(new ReturnCost(e, t, config));
+ceres::CostFunction* BearingCost::Create(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma,
+                                         double cone_sigma) {
+  return new ceres::AutoDiffCostFunction<BearingCost, 2, 3>(new BearingCost(e, t, beta, bearing_sigma, cone_sigma));
 }
 
 Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std::vector<Match>& matches,
@@ -107,7 +84,11 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
     const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
     const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
     terms.emplace_back(&*e, t);
-    problem.AddResidualBlock(ReturnCost::Create(*e, t, config), nullptr, pose);
+    ceres::LossFunction* loss = nullptr;
+    if (config.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(config.loss_scale);
+    if (config.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(config.loss_scale);
+    problem.AddResidualBlock(RangeCost::Create(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range), loss, pose);
+    problem.AddResidualBlock(BearingCost::Create(*e, t, config.beta, config.bearing_sigma, config.angle_sigma), nullptr, pose);
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -134,6 +115,4 @@ namespace echoloc {
 // For numeric-derivative checks and plain evaluation.
 template bool RangeCost::operator()<double>(const double*, double*) const;
 template bool BearingCost::operator()<double>(const double*, double*) const;
-template bool ReturnCost::operator()<double>(const double*, double*) const;
-template double robust_residual<double>(const double&, RobustLoss, double);
 }  // namespace echoloc

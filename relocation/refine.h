@@ -16,12 +16,6 @@
 // against the ranges (which win where they carry heading, e.g. the long lever arms of a
 // segment's vantage points). The cone term keeps every matched sensor within hearing of its
 // target.
-//
-// The robust loss rho (Huber or Cauchy, scale a in sigmas) acts on the range term alone, folded
-// into its residual: r' = sign(r) sqrt(rho(r^2)), so that r'^2 = rho(r^2) and the cost is Ceres'
-// own, 1/2 sum rho(r^2) + the bearing and cone terms. A return is then one residual block of
-// three residuals (ReturnCost): half the blocks of a range block with a LossFunction and a
-// bearing block, and 8 % fewer instructions for a 40-frame segment's verification.
 #include <ceres/ceres.h>
 
 #include <span>
@@ -51,6 +45,7 @@ struct RangeCost {
   RangeCost(const Echo& e, const ResidualTarget& t, double sigma) : e_(e), t_(t), sigma_(sigma) {}
   template <class T>
   bool operator()(const T* pose, T* residual) const;
+  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, double sigma);
 
  private:
   Echo e_;
@@ -62,30 +57,13 @@ struct BearingCost {
   BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma);
   template <class T>
   bool operator()(const T* pose, T* residual) const;
+  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma,
+                                     double cone_sigma);
 
  private:
   Echo e_;
   ResidualTarget t_;
   double half_, bearing_sigma_, cone_sigma_;
-};
-
-// sign(r) sqrt(rho(r^2)) for the loss of scale a (in the residual's units).
-template <class T>
-T robust_residual(const T& r, RobustLoss loss, double a);
-
-// One return's residuals: the range's through the config's robust loss, then the bearing's
-// and the cone's (RangeCost, BearingCost, with the config's sigmas).
-struct ReturnCost {
-  ReturnCost(const Echo& e, const ResidualTarget& t, const RelocationConfig& config);
-  template <class T>
-  bool operator()(const T* pose, T* residual) const;
-  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, const RelocationConfig& config);
-
- private:
-  RangeCost range_;
-  BearingCost bearing_;
-  RobustLoss loss_;
-  double loss_scale_;
 };
 
 struct Refined {

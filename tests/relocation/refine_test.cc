@@ -87,6 +87,23 @@ TEST(RangeCost, ResidualIsRangeMinusPrediction) {
   }
 }
 
+TEST(RangeCost, AutoDiffJacobianMatchesCentralDifferences) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> xy(3.5, 6.5), th(-kPi, kPi), range(0.5, 4.0);
+  const std::vector<Pose2> ring = ring_b21();
+  std::uniform_int_distribution<int> sensor(0, static_cast<int>(ring.size()) - 1);
+  for (const auto& [what, t] : residual_targets()) {
+    for (int k = 0; k < 50; ++k) {
+      const Echo e = echo_of(ring[sensor(rng)], range(rng));
+      const double sigma = 0.02;
+      std::unique_ptr<ceres::CostFunction> autodiff(RangeCost::Create(e, t, sigma));
+      ceres::NumericDiffCostFunction<RangeCost, ceres::CENTRAL, 1, 3> numeric(new RangeCost(e, t, sigma));
+      const double x[3] = {xy(rng), xy(rng), th(rng)};
+      expect_same_jacobian<1>(*autodiff, numeric, x, what);
+    }
+  }
+}
+
 TEST(BearingCost, ResidualsAreBearingErrorAndConeExcess) {
   const double beta = 50 * kDeg, sigma = 1 * kDeg, bearing_sigma = 3 * kDeg;
   const ResidualTarget wall = residual_target(Target::plane(V(0, 0), V(10, 0)), V(5, 5));  // theta_t = -90
@@ -100,79 +117,30 @@ TEST(BearingCost, ResidualsAreBearingErrorAndConeExcess) {
   }
 }
 
-// The range residual through each loss: r'^2 = rho(r^2) (Ceres' own loss functions), the sign
-// kept, and the bearing and cone residuals as BearingCost's.
-TEST(ReturnCost, ResidualsAreTheRobustRangeThenBearingAndCone) {
-  const ResidualTarget wall = residual_target(Target::plane(V(0, 0), V(10, 0)), V(5, 5));
-  RelocationConfig config;
-  config.loss_scale = 2.0;
-  const double sigma = config.range_sigma + config.range_sigma_per_metre * 5.0;
-  const Echo e = echo_of({0.26, 0.0, 0.0}, 5.0);
-  const ceres::HuberLoss huber(2.0);
-  const ceres::CauchyLoss cauchy(2.0);
-  for (const auto& [loss, rho] : {std::pair<RobustLoss, const ceres::LossFunction*>{RobustLoss::None, nullptr},
-                                  {RobustLoss::Huber, &huber}, {RobustLoss::Cauchy, &cauchy}}) {
-    config.loss = loss;
-    for (const double offset : {-0.3, -0.05, -0.015, 0.0, 0.01, 0.03, 0.4}) {  // metres off the true range
-      const double x[3] = {5.0, 5.0 - offset, -0.5 * kPi + 0.2};  // the wall 5 - offset away
-      double r[3], range = 0, bearing[2];
-      ReturnCost(e, wall, config)(x, r);
-      RangeCost(e, wall, sigma)(x, &range);
-      BearingCost(e, wall, config.beta, config.bearing_sigma, config.angle_sigma)(x, bearing);
-      double expected = range * range;
-      if (rho) {
-        double out[3];
-        rho->Evaluate(range * range, out);
-        expected = out[0];
-      }
-      EXPECT_NEAR(r[0] * r[0], expected, 1e-9 * std::max(1.0, expected)) << int(loss) << " " << offset;
-      EXPECT_EQ(r[0] > 0, range > 0) << int(loss) << " " << offset;
-      EXPECT_DOUBLE_EQ(r[1], bearing[0]);
-      EXPECT_DOUBLE_EQ(r[2], bearing[1]);
-    }
-  }
-}
-
-// Automatic derivatives against central differences, for every target kind and loss, with
-// range residuals on both sides of the loss's scale, away from the cone term's kink
-// (|e| = beta/2) and the wrap (e = +-pi).
-TEST(ReturnCost, AutoDiffJacobianMatchesCentralDifferences) {
+TEST(BearingCost, AutoDiffJacobianMatchesCentralDifferencesAwayFromTheKink) {
   std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> xy(3.5, 6.5), th(-kPi, kPi), range(0.5, 4.0), u(-1.0, 1.0);
+  std::uniform_real_distribution<double> xy(3.5, 6.5), th(-kPi, kPi), range(0.5, 4.0);
   const std::vector<Pose2> ring = ring_b21();
   std::uniform_int_distribution<int> sensor(0, static_cast<int>(ring.size()) - 1);
-  for (const RobustLoss loss : {RobustLoss::None, RobustLoss::Huber, RobustLoss::Cauchy}) {
-    RelocationConfig config;
-    config.loss = loss;
-    config.bearing_sigma = 3 * kDeg;
-    for (const auto& [what, t] : residual_targets()) {
-      int tested = 0, outside = 0, beyond_scale = 0;
-      while (tested < 60) {
-        const Pose2 mount = ring[sensor(rng)];
-        const double x[3] = {xy(rng), xy(rng), th(rng)};
-        const V p = Pose2{x[0], x[1], x[2]}.transform(V(mount.x, mount.y));
-        const double predicted = t.plane ? t.n.dot(p) - t.c : (p - t.q).norm() - t.radius;
-        // Half the returns near the prediction (within 4 sigmas), half anywhere.
-        const double r = tested % 2 ? range(rng) : std::max(0.2, predicted + 0.1 * u(rng));
-        const Echo e = echo_of(mount, r);
-        double res[3];
-        ReturnCost(e, t, config)(x, res);
-        const double off = res[1] * config.bearing_sigma;
-        if (std::abs(std::abs(off) - 0.5 * config.beta) < 0.02 || std::abs(off) > kPi - 0.02) continue;
-        ++tested;
-        outside += std::abs(off) > 0.5 * config.beta;
-        double plain = 0;
-        RangeCost(e, t, config.range_sigma + config.range_sigma_per_metre * r)(x, &plain);
-        beyond_scale += std::abs(plain) > config.loss_scale;
-        std::unique_ptr<ceres::CostFunction> autodiff(ReturnCost::Create(e, t, config));
-        ceres::NumericDiffCostFunction<ReturnCost, ceres::CENTRAL, 3, 3> numeric(new ReturnCost(e, t, config));
-        expect_same_jacobian<3>(*autodiff, numeric, x, what);
-      }
-      EXPECT_GT(outside, 5) << what;  // both branches of the cone term were checked
-      EXPECT_LT(outside, 60) << what;
-      EXPECT_GT(beyond_scale, 5) << what;  // and of the loss
-      EXPECT_LT(beyond_scale, 55) << what;
+  const double beta = 50 * kDeg, sigma = 1 * kDeg, bearing_sigma = 3 * kDeg;
+  for (const auto& [what, t] : residual_targets()) {
+    int tested = 0, outside = 0;
+    while (tested < 50) {
+      const Echo e = echo_of(ring[sensor(rng)], range(rng));
+      const double x[3] = {xy(rng), xy(rng), th(rng)};
+      // Stay away from |e| = beta/2 (the cone term's kink) and e = +-pi (the wrap).
+      double r[2];
+      BearingCost(e, t, beta, bearing_sigma, sigma)(x, r);
+      const double off = r[0] * bearing_sigma;
+      if (std::abs(std::abs(off) - 0.5 * beta) < 0.02 || std::abs(off) > kPi - 0.02) continue;
+      ++tested;
+      outside += std::abs(off) > 0.5 * beta;
+      std::unique_ptr<ceres::CostFunction> autodiff(BearingCost::Create(e, t, beta, bearing_sigma, sigma));
+      ceres::NumericDiffCostFunction<BearingCost, ceres::CENTRAL, 2, 3> numeric(new BearingCost(e, t, beta, bearing_sigma, sigma));
+      expect_same_jacobian<2>(*autodiff, numeric, x, what);
     }
+    EXPECT_GT(outside, 5) << what;  // both branches of the cone term were checked
+    EXPECT_LT(outside, 50) << what;
   }
 }
 
