@@ -37,7 +37,8 @@ po::options_description RelocationOptions::describe() {
       ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
       ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
-      ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)");
+      ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
+      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): ... by this many binomial standard deviations of the share (0: the plain share)");
   return d;
 }
 
@@ -73,6 +74,7 @@ SegmentConfig RelocationOptions::segment() const {
   s.scan_frames = scan_frames_;
   s.rescan_delta = rescan_delta_;
   s.search_below = search_below_;
+  s.search_margin_sigmas = search_margin_sigmas_;
   return s;
 }
 

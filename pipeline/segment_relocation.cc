@@ -22,6 +22,8 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
   if (segment.rescan_delta < 0) throw ConfigError("rescan_delta must be zero or more");
+  if (!(segment.search_margin_sigmas >= 0.0 && segment.search_margin_sigmas <= 10.0))
+    throw ConfigError("search_margin_sigmas must be between 0 and 10");
   return segment;
 }
 
@@ -109,7 +111,14 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
                     [&](const Solution& s) { return same_place(s.pose, result.solutions.front().pose, relocator_.config()); }))
       break;
   }
-  const auto tree_needed = [&] { return segment_.search_below > 0.0 && !explains(result, segment_.search_below); };
+  // The whole tree is needed unless the best pose explains search_below of the returns with
+  // confidence (search_margin_sigmas binomial standard deviations).
+  const auto tree_needed = [&] {
+    if (segment_.search_below <= 0.0) return false;
+    if (result.solutions.empty()) return true;
+    const double n = static_cast<double>(observations.size()), p = result.solutions.front().matches / n;
+    return p - segment_.search_margin_sigmas * std::sqrt(p * (1.0 - p) / n) < segment_.search_below;
+  };
   // Still too little to skip the whole tree: the last frame's search again, its near-best poses
   // kept too (rescan_delta), for the segment's returns to choose from.
   if (!frames.empty() && segment_.rescan_delta > relocator_.config().delta && !explains(result, segment_.scan_below) &&

@@ -10,7 +10,7 @@
 //     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
 //     stop if that frame's search found result's best pose too
-//   if result explains too few returns to skip the whole tree:
+//   if result explains too few returns to skip the whole tree (with confidence):
 //     poses += relocate(observations of the last frame, delta = rescan_delta)  // its near-best too
 //     result = verify(observations, poses)
 //   if result still explains too few returns:
@@ -21,10 +21,10 @@
 // milliseconds. A single scan's search adds the hypotheses a poor local map misses (open
 // spaces, few walls in range), and the whole tree those that neither finds (real sonar's
 // sparse, cluttered returns). Each stage is paid for only when the one before explains less
-// than a share of the returns (`scan_below`, `search_below`). The returns of the whole
-// segment decide between the hypotheses and refine them, so the reported pose, its match count
-// and its ranking mean what they mean for a single scan. A single frame is relocated by the
-// search directly.
+// than a share of the returns (`scan_below`, `search_below`, the latter with a confidence
+// margin: `search_margin_sigmas`). The returns of the whole segment decide between the
+// hypotheses and refine them, so the reported pose, its match count and its ranking mean what
+// they mean for a single scan. A single frame is relocated by the search directly.
 #include <span>
 
 #include "local_mapping/config.h"
@@ -71,6 +71,14 @@ struct SegmentConfig {
   // seeds). Real sonar (sparse, cluttered returns, few features fused) needs it;
   // well-explained segments never pay for it. 0: never.
   double search_below = 0.5;
+  // ... and "explains" means with confidence: the share p of the n returns less this many
+  // binomial standard deviations, sqrt(p (1 - p) / n), must reach search_below. A share of a
+  // few dozen real returns is weak evidence: on the real Intel log (W=10, 46 windows) wrong
+  // places explaining 52-55 % of 48-70 returns ended four windows that the whole tree gets
+  // right (26 -> 30/46, 63 -> 72 s); CSAIL and the real Infinite Corridor keep their successes.
+  // The cost: a simulated corridor window whose truth explains only 51 % of its 300-odd returns
+  // (frames 700-739) now runs the whole tree, 35 s. 0: the plain share.
+  double search_margin_sigmas = 2.0;
 
   // Alignment of sonar local maps: point features may be corners or edges (one sonar cannot
   // tell them apart), three matched features suffice to propose a pose (the returns decide),

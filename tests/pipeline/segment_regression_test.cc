@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "maps/feature_map.h"
 #include "pipeline/evaluate.h"
@@ -128,6 +129,29 @@ TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
   // The second search of the last frame costs about what the stages before it did (the whole
   // tree would pair 40 times as many).
   EXPECT_LT(staged.stats.pairings, 4 * scans_only.stats.pairings);
+}
+
+TEST(SegmentRelocation, AWeakShareOfFewReturnsDoesNotEndTheSearch) {
+  // The real Intel log's window of frames 460-469 (48 returns of the front sonars, pseudo-sonar
+  // from the laser): the near-best poses of its last frame hold a wrong place explaining 25 of
+  // them, just over half. With the plain share that ends the search; two standard deviations
+  // of a share of 48 do not, and the whole tree finds the truth (39 of 48).
+  const std::string root = ECHOLOC_SOURCE_DIR;
+  const FeatureMap map = read_map(root + "/maps/real/intel_real.json");
+  const SonarLog log = read_log(root + "/data/real/intel-sonar.json");
+  RelocationConfig config;
+  config.min_range = log.min_range;
+  config.max_range = log.max_range;
+  const std::vector<Observation> obs = observations(log, 460, 469);
+  const Pose2 truth = *log.frames[469].truth;
+  const auto error = [&](double sigmas) {
+    SegmentConfig segment;
+    segment.search_margin_sigmas = sigmas;
+    const RelocationResult r = SegmentRelocator(map, config, segment).relocate(obs);
+    return r.solutions.empty() ? 1e9 : std::hypot(r.solutions[0].pose.x - truth.x, r.solutions[0].pose.y - truth.y);
+  };
+  EXPECT_GT(error(0.0), 1.0);
+  EXPECT_LT(error(SegmentConfig{}.search_margin_sigmas), 0.10);
 }
 
 }  // namespace
