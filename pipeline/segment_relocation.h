@@ -74,7 +74,7 @@ struct SegmentConfig {
   // ... and "explains" means with confidence: the share p of the n returns less this many
   // binomial standard deviations, sqrt(p (1 - p) / n), must reach search_below. A share of a
   // few dozen real returns is weak evidence: on the real Intel log (W=10, 46 windows) wrong
-  // places explaining 52-55 % of 48-70 returns ended four windows that the whole tree gets
+  // places explaining 51-63 % of 46-77 returns ended four windows that the whole tree gets
   // right (26 -> 30/46, 63 -> 72 s); CSAIL and the real Infinite Corridor keep their successes.
   // The cost: a simulated corridor window whose truth explains only 51 % of its 300-odd returns
   // (frames 700-739) now runs the whole tree, 35 s. 0: the plain share.
