@@ -38,7 +38,7 @@ po::options_description RelocationOptions::describe() {
       ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
       ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
-      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): ... by this many binomial standard deviations of the share (0: the plain share)");
+      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
   return d;
 }
 

@@ -58,9 +58,10 @@ struct SegmentConfig {
   // look-alike place, and the segment's returns can pick the truth among its near-best. The
   // simulated corridor's window of frames 100-119 (8 returns in the last) found the truth among
   // the 79 poses of Delta = 1, and 6.8 s of whole tree became 0.2 s; on real CSAIL sonar
-  // (W=10) three windows of 20 skipped the whole tree, the same 15 right. It runs only where the
-  // whole tree would (search_below), after a frame's search (scan_frames, scan_below). 0, or
-  // not above the relocation config's delta: no second search.
+  // (W=10) three windows of 20 skipped the whole tree, the same 15 right (measured before
+  // search_margin_sigmas). It runs only where the whole tree would (search_below), after a
+  // frame's search (scan_frames, scan_below). 0, or not above the relocation config's delta: no
+  // second search.
   int rescan_delta = 1;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
