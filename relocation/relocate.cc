@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
-#include <cmath>
 #include <thread>
 #include <unordered_set>
 
