@@ -50,14 +50,6 @@ bool same_place(const Pose2& a, const Pose2& b, const RelocationConfig& c) {
          std::abs(wrap_angle(a.theta - b.theta)) <= 2.0 * c.cluster_theta;
 }
 
-void add(SearchStats& total, const SearchStats& s) {
-  total.pairings += s.pairings;
-  total.constraint_passed += s.constraint_passed;
-  total.trial_poses += s.trial_poses;
-  total.feasible_poses += s.feasible_poses;
-  total.refined += s.refined;
-}
-
 }  // namespace
 
 SegmentRelocator::SegmentRelocator(const FeatureMap& map, const RelocationConfig& config, const SegmentConfig& segment)
@@ -73,7 +65,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   SearchStats stats;
   bool complete = true;
   const auto tally = [&](const RelocationResult& r) {
-    add(stats, r.stats);
+    stats += r.stats;
     complete = complete && r.complete;
   };
   const auto time_left = [&] {
@@ -129,7 +121,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     tally(result);
     result = relocator_.relocate(observations, poses, segment_.heading_tolerance, until);
   }
-  add(result.stats, stats);
+  result.stats += stats;
   result.complete = result.complete && complete;
   return result;
 }

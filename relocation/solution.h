@@ -27,6 +27,15 @@ struct SearchStats {
   long long trial_poses = 0;     // poses generated
   long long feasible_poses = 0;  // poses passing step 2
   long long refined = 0;         // least-squares refinements run
+
+  SearchStats& operator+=(const SearchStats& o) {
+    pairings += o.pairings;
+    constraint_passed += o.constraint_passed;
+    trial_poses += o.trial_poses;
+    feasible_poses += o.feasible_poses;
+    refined += o.refined;
+    return *this;
+  }
 };
 
 struct RelocationResult {

@@ -12,6 +12,7 @@
 #include "data/simulator.h"
 #include "geometry/errors.h"
 #include "relocation/relocate.h"
+#include "support/datasets.h"
 #include "support/scenes.h"
 
 namespace echoloc {
@@ -179,6 +180,47 @@ TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
   }
   EXPECT_GE(wider, 3);
   EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, {}, 0.0, Relocator::Clock::time_point::max(), -1), ConfigError);
+}
+
+// With several threads the tree splits each pair of returns' faces into blocks (maps of 256
+// faces or more) and refines their poses in search order: the result is the one-thread
+// search's bit for bit. Realistic sonar in the 250 m corridor: three single scans and a window
+// of three frames searched whole.
+TEST(RelocateEndToEnd, TheTreeSearchIsIdenticalForAnyThreadCount) {
+  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  ASSERT_GE(d.map.features.size(), 256u);  // the split applies
+  std::vector<std::vector<Observation>> inputs;
+  for (const int last : {309, 809, 1309}) inputs.push_back(observations(d.log, last, last));
+  inputs.push_back(observations(d.log, 1307, 1309));
+  std::vector<RelocationResult> one;
+  for (const int threads : {1, 2, 3, 8}) {
+    RelocationConfig config = d.config;
+    config.threads = threads;
+    const Relocator relocator(make_scene(d.map), config);
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      const RelocationResult r = relocator.relocate(inputs[k]);
+      if (threads == 1) {
+        ASSERT_FALSE(r.solutions.empty());
+        one.push_back(r);
+        continue;
+      }
+      const RelocationResult& a = one[k];
+      ASSERT_EQ(a.solutions.size(), r.solutions.size()) << threads << " threads, input " << k;
+      for (std::size_t s = 0; s < a.solutions.size(); ++s) {
+        EXPECT_EQ(a.solutions[s].pose.x, r.solutions[s].pose.x);  // bitwise: not near, equal
+        EXPECT_EQ(a.solutions[s].pose.y, r.solutions[s].pose.y);
+        EXPECT_EQ(a.solutions[s].pose.theta, r.solutions[s].pose.theta);
+        EXPECT_EQ(a.solutions[s].matches, r.solutions[s].matches);
+        EXPECT_EQ(a.solutions[s].rms, r.solutions[s].rms);
+        EXPECT_EQ(a.solutions[s].cluster_size, r.solutions[s].cluster_size);
+      }
+      EXPECT_EQ(a.stats.pairings, r.stats.pairings);
+      EXPECT_EQ(a.stats.constraint_passed, r.stats.constraint_passed);
+      EXPECT_EQ(a.stats.trial_poses, r.stats.trial_poses);
+      EXPECT_EQ(a.stats.feasible_poses, r.stats.feasible_poses);
+      EXPECT_EQ(a.stats.refined, r.stats.refined);
+    }
+  }
 }
 
 }  // namespace
