@@ -15,6 +15,7 @@ class SolutionSet {
  public:
   SolutionSet(int min_matches, int delta) : n_(min_matches), delta_(delta) {}
   int needed() const { return n_; }  // the current N
+  bool empty() const { return solutions_.empty(); }
   void add(Solution s);
   std::vector<Solution> take() { return std::move(solutions_); }
 

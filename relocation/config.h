@@ -44,9 +44,10 @@ struct RelocationConfig {
 
   int max_solutions = 0;               // 0: return every cluster
   double deadline_ms = 0.0;            // 0: no deadline; else stop searching and mark incomplete
-  // Threads for the parts of a relocation that split into independent work (verifying trial
-  // poses, see Relocator::verify; a segment's local map and its last scan's search). The
-  // result is identical for any count. 0: all cores. >= 0.
+  // Threads for the parts of a relocation that split into independent work: the tree's target
+  // faces for each pair of returns (maps of 256 faces or more; see Relocator::relocate) and the
+  // trial poses a segment verifies (Relocator::verify). The result is identical for any count.
+  // 0: all cores. >= 0.
   int threads = 0;
 
   // Throws ConfigError naming the field if a value is outside its domain.

@@ -331,10 +331,11 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   //  - a solution not found in the k frames searched has at most one match in each, so at most
   //    k + (returns in the frames left) matches: once that is below N, the search is over.
   //
-  // With several threads, a pair of returns' faces are split into blocks searched at once,
-  // steps 1-3 against N as it stands when the pair starts; step 4 then takes their poses in
-  // search order against N as the search raises it. Step 3 with a smaller N leaves the same
-  // matches (N only stops it early), so the result is the one-thread search's, bit for bit.
+  // With several threads, once a solution has set N, a pair of returns' faces are split into
+  // blocks searched at once, steps 1-3 against N as it stands when the pair starts; step 4 then
+  // takes their poses in search order against N as the search raises it. Step 3 with a smaller
+  // N leaves the same matches (N only stops it early), so the result is the one-thread
+  // search's, bit for bit.
   std::atomic<bool> late{false};
   // Steps 1-2 for the returns e1, e2 and the faces [p0, p1): each trial pose feasible for its
   // pairings goes to step3(robot, h, matches), in search order.
@@ -386,7 +387,10 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   std::vector<Block> blocks;
   long long since_clock = 0;  // neighbours visited since the clock was last read
   const auto search_pair = [&](const Echo& e1, const Echo& e2) {
-    if (!pool) {
+    // Until a solution sets N, N rises while a pair is searched, and blocks searched at once
+    // would all match against the N the pair started with: the first pairs of a corridor scan
+    // at N = 6 cost 1.5x the one-thread search's CPU.
+    if (!pool || solutions.empty()) {
       pair_faces(e1, e2, 0, faces, result.stats, since_clock, [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
         search.match_and_refine(robot, h, std::move(m));
       });
@@ -395,9 +399,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     const int needed = solutions.needed();
     blocks.assign(static_cast<std::size_t>(std::min(faces, 8 * threads)), Block{});
     pool->run(blocks.size(), [&](std::size_t b) {
+      const auto share = [&](std::size_t k) { return static_cast<int>(static_cast<long long>(faces) * k / blocks.size()); };
       Block& block = blocks[b];
       long long clock = 4096;  // every block reads the clock once at least
-      const auto share = [&](std::size_t k) { return static_cast<int>(static_cast<long long>(faces) * k / blocks.size()); };
       pair_faces(e1, e2, share(b), share(b + 1), block.stats, clock, [&](const Pose2& robot, HeadingInterval h, std::vector<Match> m) {
         // Step 3: matching of additional range values.
         if (search.matcher.match_remaining(robot, echoes, h, m, needed)) block.found.push_back({robot, h, std::move(m)});
