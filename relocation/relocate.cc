@@ -373,8 +373,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   };
   const int faces = static_cast<int>(faces_.size());
   const int threads = faces >= kParallelFaces ? std::min(thread_count(config_.threads), faces) : 1;
-  std::optional<WorkerPool> pool;
-  if (threads > 1) pool.emplace(threads);
+  std::optional<WorkerPool> pool;  // started on first use: most scans that end early never need it
   struct Feasible {
     Pose2 robot;
     HeadingInterval h;
@@ -390,12 +389,13 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     // Until a solution sets N, N rises while a pair is searched, and blocks searched at once
     // would all match against the N the pair started with: the first pairs of a corridor scan
     // at N = 6 cost 1.5x the one-thread search's CPU.
-    if (!pool || solutions.empty()) {
+    if (threads == 1 || solutions.empty()) {
       pair_faces(e1, e2, 0, faces, result.stats, since_clock, [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
         search.match_and_refine(robot, h, std::move(m));
       });
       return;
     }
+    if (!pool) pool.emplace(threads);
     const int needed = solutions.needed();
     blocks.assign(static_cast<std::size_t>(std::min(faces, 8 * threads)), Block{});
     pool->run(blocks.size(), [&](std::size_t b) {
