@@ -6,6 +6,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <map>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <thread>
 #include <unordered_set>
+#include <utility>
 
 #include "geometry/errors.h"
 #include "relocation/cluster.h"
@@ -104,11 +106,18 @@ class WorkerPool {
     work();
     std::unique_lock lock(mutex_);
     done_.wait(lock, [&] { return busy_ == 0; });
+    if (failed_) std::rethrow_exception(std::exchange(failed_, nullptr));  // the first, on the caller's thread
   }
 
  private:
   void work() {
-    for (std::size_t k; (k = next_++) < size_;) (*batch_)(k);
+    try {
+      for (std::size_t k; (k = next_++) < size_;) (*batch_)(k);
+    } catch (...) {
+      next_ = size_;  // the others stop after their current item
+      const std::lock_guard lock(mutex_);
+      if (!failed_) failed_ = std::current_exception();
+    }
   }
   void serve() {
     for (std::uint64_t seen = 0;;) {
@@ -131,6 +140,7 @@ class WorkerPool {
   std::atomic<std::size_t> next_{0};
   std::uint64_t round_ = 0;
   bool quit_ = false;
+  std::exception_ptr failed_;
   std::vector<std::jthread> workers_;  // last: started after, and stopped before, the rest
 };
 
