@@ -14,6 +14,7 @@
 #include "pipeline/evaluate.h"
 #include "pipeline/segment_relocation.h"
 #include "support/datasets.h"
+#include "support/identical.h"
 
 namespace echoloc {
 namespace {
@@ -88,18 +89,7 @@ TEST(SegmentRelocation, TheResultIsIdenticalForAnyThreadCount) {
     const SegmentRelocator relocator(d.map, config);
     for (const int last : {59, 219, 339}) results.push_back(relocator.relocate(observations(log, last - 39, last)));
   }
-  for (std::size_t k = 3; k < results.size(); ++k) {
-    const RelocationResult &a = results[k % 3], &b = results[k];
-    ASSERT_EQ(a.solutions.size(), b.solutions.size());
-    for (std::size_t s = 0; s < a.solutions.size(); ++s) {
-      EXPECT_EQ(a.solutions[s].pose.x, b.solutions[s].pose.x);  // bitwise: not near, equal
-      EXPECT_EQ(a.solutions[s].pose.y, b.solutions[s].pose.y);
-      EXPECT_EQ(a.solutions[s].pose.theta, b.solutions[s].pose.theta);
-      EXPECT_EQ(a.solutions[s].matches, b.solutions[s].matches);
-      EXPECT_EQ(a.solutions[s].cluster_size, b.solutions[s].cluster_size);
-    }
-    EXPECT_EQ(a.stats.refined, b.stats.refined);
-  }
+  for (std::size_t k = 3; k < results.size(); ++k) testing::expect_identical(results[k % 3], results[k]);
 }
 
 TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
