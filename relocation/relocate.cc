@@ -62,21 +62,9 @@ int thread_count(int threads) {
   return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-// f(0) .. f(n - 1) over up to `threads` threads (inline for one), each index taken once.
-template <typename F>
-void parallel_for(std::size_t n, int threads, F&& f) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next++) < n;) f(k);
-  };
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < std::min<int>(threads, static_cast<int>(n)); ++t) pool.emplace_back(work);
-  work();
-}
-
-// Runs batches f(0) .. f(n - 1) on `threads` threads (the caller's among them), the same
-// threads for every batch: the search hands it one batch per pair of returns, too many and too
-// short to start threads for each.
+// Runs batches f(0) .. f(n - 1) on `threads` threads (the caller's among them), each index
+// taken once, the same threads for every batch: the search hands it one batch per pair of
+// returns, too many and too short to start threads for each.
 class WorkerPool {
  public:
   explicit WorkerPool(int threads) {
@@ -293,7 +281,8 @@ RelocationResult Relocator::verify(std::span<const Observation> observations, st
   const Search shared(*this, observations, config_.delta);
   std::vector<std::vector<Solution>> found(poses.size());
   std::vector<SearchStats> stats(poses.size());
-  parallel_for(poses.size(), thread_count(config_.threads), [&](std::size_t k) {
+  WorkerPool pool(std::clamp<int>(static_cast<int>(poses.size()), 1, thread_count(config_.threads)));
+  pool.run(poses.size(), [&](std::size_t k) {
     Search search(shared);
     search.match_and_refine(poses[k], HeadingInterval{-heading_tolerance, heading_tolerance}, {});
     found[k] = search.solutions.take();
