@@ -36,6 +36,7 @@ po::options_description RelocationOptions::describe() {
       ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
       ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
       ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
+      ("converge-rounds", po::value(&converge_rounds_)->default_value(converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
       ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
       ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
@@ -73,6 +74,7 @@ SegmentConfig RelocationOptions::segment() const {
   s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
   s.scan_frames = scan_frames_;
   s.rescan_delta = rescan_delta_;
+  s.converge_rounds = converge_rounds_;
   s.search_below = search_below_;
   s.search_margin_sigmas = search_margin_sigmas_;
   return s;

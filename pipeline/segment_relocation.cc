@@ -22,6 +22,8 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
   if (segment.rescan_delta < 0) throw ConfigError("rescan_delta must be zero or more");
+  if (segment.converge_rounds < 0 || segment.converge_rounds > 100)
+    throw ConfigError("converge_rounds must be between 0 and 100");
   if (!(segment.search_margin_sigmas >= 0.0 && segment.search_margin_sigmas <= 10.0))
     throw ConfigError("search_margin_sigmas must be between 0 and 10");
   return segment;
@@ -111,6 +113,23 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     const double n = static_cast<double>(observations.size()), p = result.solutions.front().matches / n;
     return p - segment_.search_margin_sigmas * std::sqrt(p * (1.0 - p) / n) < segment_.search_below;
   };
+  // Refinement stops after refine_rounds re-matches, but a segment's pose whose heading is a
+  // little off gains returns round by round as its far vantage points come within r_e (as ICP
+  // does): before the whole tree is judged needed, the verified solutions are verified again
+  // from their refined poses, while that gains their best returns (converge_rounds).
+  for (int round = 0; round < segment_.converge_rounds && !result.solutions.empty() && tree_needed() && time_left();
+       ++round) {
+    std::vector<Pose2> refined;
+    for (const Solution& s : result.solutions) refined.push_back(s.pose);
+    RelocationResult again = relocator_.verify(observations, refined, segment_.heading_tolerance);
+    if (again.solutions.empty() || again.solutions.front().matches <= result.solutions.front().matches) {
+      tally(again);
+      break;
+    }
+    poses.insert(poses.end(), refined.begin(), refined.end());
+    tally(result);
+    result = std::move(again);
+  }
   // Still too little to skip the whole tree: the last frame's search again, its near-best poses
   // kept too (rescan_delta), for the segment's returns to choose from.
   if (!frames.empty() && segment_.rescan_delta > relocator_.config().delta && !explains(result, segment_.scan_below) &&

@@ -10,6 +10,8 @@
 //     poses += relocate(observations of that frame)      // the interpretation tree, one scan
 //     result = verify(observations, poses)
 //     stop if that frame's search found result's best pose too
+//   while result explains too few returns to skip the whole tree (with confidence), and gains:
+//     result = verify(observations, poses of result)     // refinement continued (converge_rounds)
 //   if result explains too few returns to skip the whole tree (with confidence):
 //     poses += relocate(observations of the last frame, delta = rescan_delta)  // its near-best too
 //     result = verify(observations, poses)
@@ -63,6 +65,17 @@ struct SegmentConfig {
   // frame's search (scan_frames, scan_below). 0, or not above the relocation config's delta: no
   // second search.
   int rescan_delta = 1;
+  // Before the whole tree is judged needed (search_below), the verified solutions are
+  // verified again from their refined poses, up to this many times while that gains their
+  // best returns. Refinement re-matches refine_rounds times, and a pose whose heading is a
+  // little off gains returns round by round as a segment's far vantage points come within r_e:
+  // the simulated corridor's window of frames 700-739 ended its stages 2.8 deg off, explaining
+  // 318 of its 630 returns, and the whole tree (36M pairings, 35 s) found the same place
+  // explaining 491; verified once more, the stages' pose explains 482, and the window costs
+  // 0.1 s. No other window of the simulated drives or of real CSAIL and Intel changed its top-1
+  // success (W = 1-40; one real Intel window's error fell from 4.2 to 0.8 cm), and where it
+  // gains nothing it costs one verification. 0: no second verification.
+  int converge_rounds = 3;
   // An aligned pose's heading is trusted to this much when its returns are matched (radians;
   // the alignment's angle tolerance).
   double heading_tolerance = 5.0 * LocalMapConfig::kDeg;

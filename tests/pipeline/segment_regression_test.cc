@@ -121,6 +121,35 @@ TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
   EXPECT_LT(staged.stats.pairings, 4 * scans_only.stats.pairings);
 }
 
+TEST(SegmentRelocation, VerifiedPosesConvergeBeforeTheWholeTreeIsJudgedNeeded) {
+  // The corridor drive's window of frames 700-739 (6 m): the stages' best pose is the right
+  // place with its heading 2.8 deg off, so after refine_rounds re-matches it explains only the
+  // later frames (half the returns), too few to skip the whole tree (36M pairings, 35 s).
+  // Verified again from its refined pose it explains three quarters, and the tree never runs.
+  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  const Pose2 truth = *d.log.frames[739].truth;
+  const std::vector<Observation> obs = observations(d.log, 700, 739);
+  const auto relocate = [&](int converge_rounds, double search_below) {
+    SegmentConfig segment;
+    segment.converge_rounds = converge_rounds;
+    segment.search_below = search_below;
+    return SegmentRelocator(d.map, d.config, segment).relocate(obs);
+  };
+  const auto share = [&](const RelocationResult& r) {
+    return r.solutions.empty() ? 0.0 : double(r.solutions[0].matches) / double(obs.size());
+  };
+  const RelocationResult unconverged = relocate(0, 0.0);  // the stages before the tree, as they were
+  const RelocationResult staged = relocate(SegmentConfig{}.converge_rounds, SegmentConfig{}.search_below);
+  EXPECT_LT(share(unconverged), 0.55);
+  EXPECT_GT(share(staged), 0.75);
+  ASSERT_FALSE(staged.solutions.empty());
+  const Pose2 p = staged.solutions[0].pose;
+  EXPECT_LT(std::hypot(p.x - truth.x, p.y - truth.y), 0.05);
+  EXPECT_LT(std::abs(wrap_angle(p.theta - truth.theta)), 1.0 * std::numbers::pi / 180.0);
+  // Converging costs one more verification, not a search.
+  EXPECT_EQ(staged.stats.pairings, unconverged.stats.pairings);
+}
+
 TEST(SegmentRelocation, AWeakShareOfFewReturnsDoesNotEndTheSearch) {
   // The real Intel log's window of frames 460-469 (48 returns of the front sonars, pseudo-sonar
   // from the laser): the near-best poses of its last frame hold a wrong place explaining 25 of
