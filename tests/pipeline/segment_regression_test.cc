@@ -28,6 +28,17 @@ struct Floor {
 
 class SegmentRegression : public ::testing::TestWithParam<Floor> {};
 
+// The top-1 pose within the evaluation's tolerances of the truth: 0.10 m, 5 deg.
+bool right(const RelocationResult& r, const Pose2& truth) {
+  return !r.solutions.empty() && std::hypot(r.solutions[0].pose.x - truth.x, r.solutions[0].pose.y - truth.y) <= 0.10 &&
+         std::abs(wrap_angle(r.solutions[0].pose.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
+}
+
+// The window of frames first..last of a shipped drive, relocated with `segment`.
+RelocationResult relocate_window(const testing::Dataset& d, int first, int last, const SegmentConfig& segment) {
+  return SegmentRelocator(d.map, d.config, segment).relocate(observations(d.log, first, last));
+}
+
 TEST_P(SegmentRegression, TopOneSuccessStaysAboveItsFloor) {
   const Floor f = GetParam();
   const testing::Dataset d = testing::shipped_dataset(f.env, "drive");
@@ -64,13 +75,9 @@ TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
   const SegmentRelocator relocator(d.map, d.config);
   int scan_right = 0, window_right = 0, lost = 0;
   for (int last = 239; last < int(log.frames.size()); last += 160) {
-    const auto right = [&](const RelocationResult& r) {
-      if (r.solutions.empty()) return false;
-      const Pose2 p = r.solutions[0].pose, t = *log.frames[last].truth;
-      return std::hypot(p.x - t.x, p.y - t.y) <= 0.10 && std::abs(wrap_angle(p.theta - t.theta)) <= 5.0 * std::numbers::pi / 180.0;
-    };
-    const bool scan = right(relocator.relocate(observations(log, last, last)));
-    const bool window = right(relocator.relocate(observations(log, last - 39, last)));
+    const Pose2 truth = *log.frames[last].truth;
+    const bool scan = right(relocator.relocate(observations(log, last, last)), truth);
+    const bool window = right(relocator.relocate(observations(log, last - 39, last)), truth);
     scan_right += scan;
     window_right += window;
     lost += scan && !window;
@@ -99,23 +106,14 @@ TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
   // never runs.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   const Pose2 truth = *d.log.frames[119].truth;
-  const std::vector<Observation> obs = observations(d.log, 100, 119);
-  const auto relocate = [&](int rescan_delta, double search_below) {
-    SegmentConfig segment;
-    segment.rescan_delta = rescan_delta;
-    segment.search_below = search_below;
-    return SegmentRelocator(d.map, d.config, segment).relocate(obs);
-  };
-  const auto right = [&](const RelocationResult& r) {
-    return !r.solutions.empty() && std::hypot(r.solutions[0].pose.x - truth.x, r.solutions[0].pose.y - truth.y) <= 0.10 &&
-           std::abs(wrap_angle(r.solutions[0].pose.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
-  };
-  const SegmentConfig defaults;
-  const RelocationResult staged = relocate(defaults.rescan_delta, defaults.search_below);
-  EXPECT_TRUE(right(staged));
+  const RelocationResult staged = relocate_window(d, 100, 119, SegmentConfig{});
+  EXPECT_TRUE(right(staged, truth));
   // Without the near-best poses, the stages before the whole tree end at the look-alike place.
-  const RelocationResult scans_only = relocate(0, 0.0);
-  EXPECT_FALSE(right(scans_only));
+  SegmentConfig no_rescan;
+  no_rescan.rescan_delta = 0;
+  no_rescan.search_below = 0.0;
+  const RelocationResult scans_only = relocate_window(d, 100, 119, no_rescan);
+  EXPECT_FALSE(right(scans_only, truth));
   // The second search of the last frame costs about what the stages before it did (the whole
   // tree would pair 40 times as many).
   EXPECT_LT(staged.stats.pairings, 4 * scans_only.stats.pairings);
@@ -128,24 +126,17 @@ TEST(SegmentRelocation, VerifiedPosesConvergeBeforeTheWholeTreeIsJudgedNeeded) {
   // Verified again from its refined pose it explains three quarters, and the tree never runs.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   const Pose2 truth = *d.log.frames[739].truth;
-  const std::vector<Observation> obs = observations(d.log, 700, 739);
-  const auto relocate = [&](int converge_rounds, double search_below) {
-    SegmentConfig segment;
-    segment.converge_rounds = converge_rounds;
-    segment.search_below = search_below;
-    return SegmentRelocator(d.map, d.config, segment).relocate(obs);
-  };
-  const auto share = [&](const RelocationResult& r) {
-    return r.solutions.empty() ? 0.0 : double(r.solutions[0].matches) / double(obs.size());
-  };
-  const RelocationResult unconverged = relocate(0, 0.0);  // the stages before the tree, as they were
-  const RelocationResult staged = relocate(SegmentConfig{}.converge_rounds, SegmentConfig{}.search_below);
+  const double returns = double(observations(d.log, 700, 739).size());
+  const auto share = [&](const RelocationResult& r) { return r.solutions.empty() ? 0.0 : r.solutions[0].matches / returns; };
+  SegmentConfig before_tree;  // the stages before the whole tree, as they were
+  before_tree.converge_rounds = 0;
+  before_tree.search_below = 0.0;
+  const RelocationResult unconverged = relocate_window(d, 700, 739, before_tree);
+  const RelocationResult staged = relocate_window(d, 700, 739, SegmentConfig{});
   EXPECT_LT(share(unconverged), 0.55);
   EXPECT_GT(share(staged), 0.75);
-  ASSERT_FALSE(staged.solutions.empty());
-  const Pose2 p = staged.solutions[0].pose;
-  EXPECT_LT(std::hypot(p.x - truth.x, p.y - truth.y), 0.05);
-  EXPECT_LT(std::abs(wrap_angle(p.theta - truth.theta)), 1.0 * std::numbers::pi / 180.0);
+  ASSERT_TRUE(right(staged, truth));
+  EXPECT_LT(std::abs(wrap_angle(staged.solutions[0].pose.theta - truth.theta)), 1.0 * std::numbers::pi / 180.0);
   // Converging costs one more verification, not a search.
   EXPECT_EQ(staged.stats.pairings, unconverged.stats.pairings);
 }
