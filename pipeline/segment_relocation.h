@@ -90,8 +90,8 @@ struct SegmentConfig {
   // few dozen real returns is weak evidence: on the real Intel log (W=10, 46 windows) wrong
   // places explaining 51-63 % of 46-77 returns ended four windows that the whole tree gets
   // right (26 -> 30/46, 63 -> 72 s); CSAIL and the real Infinite Corridor keep their successes.
-  // The cost: a simulated corridor window whose truth explains only 51 % of its 300-odd returns
-  // (frames 700-739) now runs the whole tree, 35 s. 0: the plain share.
+  // (A simulated corridor window, frames 700-739, whose stages' pose explained 51 % of its 630
+  // returns then ran the whole tree, 35 s, until converge_rounds.) 0: the plain share.
   double search_margin_sigmas = 2.0;
 
   // Alignment of sonar local maps: point features may be corners or edges (one sonar cannot
