@@ -291,7 +291,7 @@ RelocationResult Relocator::verify(std::span<const Observation> observations, st
   Search merged(shared);
   for (std::size_t k = 0; k < poses.size(); ++k) {
     for (Solution& s : found[k]) merged.solutions.add(std::move(s));
-    merged.result.stats.refined += stats[k].refined;
+    merged.result.stats += stats[k];
   }
   merged.result.stats.trial_poses += static_cast<long long>(poses.size());
   return merged.finish();
