@@ -35,6 +35,7 @@ po::options_description RelocationOptions::describe() {
       ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
       ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
       ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
+      ("scan-generators", po::value(&scan_generators_)->default_value(scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, the exhaustive search following when that does not confirm the best pose (0: exhaustive only)")
       ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
       ("converge-rounds", po::value(&converge_rounds_)->default_value(converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
@@ -73,6 +74,7 @@ SegmentConfig RelocationOptions::segment() const {
   s.use_local_map = segment_method_ == "local-map";
   s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
   s.scan_frames = scan_frames_;
+  s.scan_generators = scan_generators_;
   s.rescan_delta = rescan_delta_;
   s.converge_rounds = converge_rounds_;
   s.search_below = search_below_;

@@ -28,6 +28,7 @@ class RelocationOptions {
   bool no_scan_hypotheses_ = false;
   double scan_below_ = SegmentConfig{}.scan_below;
   int scan_frames_ = SegmentConfig{}.scan_frames;
+  int scan_generators_ = SegmentConfig{}.scan_generators;
   int rescan_delta_ = SegmentConfig{}.rescan_delta;
   int converge_rounds_ = SegmentConfig{}.converge_rounds;
   double search_below_ = SegmentConfig{}.search_below;

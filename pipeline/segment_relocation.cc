@@ -22,6 +22,8 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
   if (segment.rescan_delta < 0) throw ConfigError("rescan_delta must be zero or more");
+  if (segment.scan_generators != 0 && (segment.scan_generators < 2 || segment.scan_generators > 1000))
+    throw ConfigError("scan_generators must be 0 or between 2 and 1000");
   if (segment.converge_rounds < 0 || segment.converge_rounds > 100)
     throw ConfigError("converge_rounds must be between 0 and 100");
   if (!(segment.search_margin_sigmas >= 0.0 && segment.search_margin_sigmas <= 10.0))
@@ -87,8 +89,12 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   // Stage 2: too little explained, so the interpretation tree over one frame's returns (a
   // single scan, carried into the last frame like every return) adds its poses, verified with
   // the others; the last frame, then the fullest others, until enough is explained.
-  const auto add_scan = [&](const std::vector<Observation>& frame, std::optional<int> delta) {
-    const RelocationResult scan = relocator_.relocate(frame, {}, 0.0, until, delta);
+  const auto add_scan = [&](const std::vector<Observation>& frame, std::optional<int> delta, int generators) {
+    Relocator::TreeOptions options;
+    options.until = until;
+    options.delta = delta;
+    options.generators = generators;
+    const RelocationResult scan = relocator_.relocate(frame, options);
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
     tally(result);
@@ -96,10 +102,11 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     if (result.solutions.empty()) result.solutions = scan.solutions;
     return scan;
   };
+  // A frame's tree pairs its first scan_generators returns only: its poses are hypotheses.
   const std::vector<std::vector<Observation>> frames = scan_frames(observations, segment_.scan_frames);
   for (const std::vector<Observation>& frame : frames) {
     if (explains(result, segment_.scan_below) || !time_left()) break;
-    const RelocationResult scan = add_scan(frame, std::nullopt);
+    const RelocationResult scan = add_scan(frame, std::nullopt, segment_.scan_generators);
     // The frame's own search found the best pose too: more frames would only confirm it.
     if (std::any_of(scan.solutions.begin(), scan.solutions.end(),
                     [&](const Solution& s) { return same_place(s.pose, result.solutions.front().pose, relocator_.config()); }))
@@ -130,15 +137,20 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     tally(result);
     result = std::move(again);
   }
-  // Still too little to skip the whole tree: the last frame's search again, its near-best poses
-  // kept too (rescan_delta), for the segment's returns to choose from.
+  // Still too little to skip the whole tree: the last frame's search again, exhaustive this
+  // time and its near-best poses kept too (rescan_delta), for the segment's returns to choose
+  // from.
   if (!frames.empty() && segment_.rescan_delta > relocator_.config().delta && !explains(result, segment_.scan_below) &&
       tree_needed() && time_left())
-    add_scan(frames.front(), segment_.rescan_delta);
+    add_scan(frames.front(), segment_.rescan_delta, 0);
   // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses.
   if (tree_needed() && time_left()) {
     tally(result);
-    result = relocator_.relocate(observations, poses, segment_.heading_tolerance, until);
+    Relocator::TreeOptions options;
+    options.seeds = poses;
+    options.heading_tolerance = segment_.heading_tolerance;
+    options.until = until;
+    result = relocator_.relocate(observations, options);
   }
   result.stats += stats;
   result.complete = result.complete && complete;

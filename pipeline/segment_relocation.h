@@ -7,13 +7,15 @@
 //   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
 //   while result explains too few returns, for up to scan_frames frames
 //   (the last, then the fullest):
-//     poses += relocate(observations of that frame)      // the interpretation tree, one scan
+//     poses += relocate(observations of that frame,      // the interpretation tree, one scan,
+//                       generators = scan_generators)    // from pairs of its first returns
 //     result = verify(observations, poses)
 //     stop if that frame's search found result's best pose too
 //   while result explains too few returns to skip the whole tree (with confidence), and gains:
 //     result = verify(observations, poses of result)     // refinement continued (converge_rounds)
 //   if result explains too few returns to skip the whole tree (with confidence):
-//     poses += relocate(observations of the last frame, delta = rescan_delta)  // its near-best too
+//     poses += relocate(observations of the last frame, // exhaustive, its near-best too
+//                       delta = rescan_delta)
 //     result = verify(observations, poses)
 //   if result still explains too few returns:
 //     result = relocate(observations, seeds = poses)     // the whole tree, bounded by the seeds
@@ -55,7 +57,17 @@ struct SegmentConfig {
   // explaining half the returns kept the whole tree from finding the truth (15/20 -> 14/20 at
   // W=10), so the default is the last frame only.
   int scan_frames = 1;
-  // Before the whole tree, the last frame's search once more, keeping every pose within this
+  // A frame's search there pairs its first scan_generators returns only (spread around the
+  // ring), not the m - N + 4 of the exhaustive search (15 of a 24-sonar scan whose best pose
+  // explains 13): its poses are hypotheses that all the segment's returns verify, and a pose
+  // is missed only if fewer than two of its matched returns are among those. Where the
+  // verified poses still leave the whole tree looking needed, the last frame's exhaustive
+  // search follows first (rescan_delta). On the simulated drives (W = 10-40) 6 cut the
+  // instructions of building5 by 11-34 % and of the 250 m corridor by 3-39 %, with the same
+  // top-1 successes there and on real CSAIL, Intel and Infinite Corridor sonar; 4 multiplied
+  // building5's at 10 frames by 7. 0: the exhaustive search.
+  int scan_generators = 6;
+  // Before the whole tree, the last frame's exhaustive search, keeping every pose within this
   // many matches of its best (that search's Delta): a sparse frame's best pose is often a
   // look-alike place, and the segment's returns can pick the truth among its near-best. The
   // simulated corridor's window of frames 100-119 (8 returns in the last) found the truth among

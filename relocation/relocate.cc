@@ -298,14 +298,14 @@ RelocationResult Relocator::verify(std::span<const Observation> observations, st
 }
 
 RelocationResult Relocator::relocate(std::span<const Observation> observations) const {
-  return relocate(observations, {}, 0.0);
+  return relocate(observations, TreeOptions{});
 }
 
-RelocationResult Relocator::relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
-                                     double heading_tolerance, Clock::time_point until, std::optional<int> delta) const {
-  if (delta && *delta < 0) throw ConfigError("delta must be zero or more");
-  until = std::min(until, deadline(Clock::now()));
-  Search search(*this, observations, delta.value_or(config_.delta));
+RelocationResult Relocator::relocate(std::span<const Observation> observations, const TreeOptions& options) const {
+  if (options.delta && *options.delta < 0) throw ConfigError("delta must be zero or more");
+  if (options.generators < 0 || options.generators == 1) throw ConfigError("generators must be 0 or at least 2");
+  const Clock::time_point until = std::min(options.until, deadline(Clock::now()));
+  Search search(*this, observations, options.delta.value_or(config_.delta));
   const auto& frames = search.frames;
   const auto& echoes = search.echoes;
   SolutionSet& solutions = search.solutions;
@@ -319,7 +319,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
           throw InputError("two sensors of one frame are " + std::to_string(d) + " m apart, more than max_sensor_spacing (" +
                            std::to_string(config_.max_sensor_spacing) + " m)");
   // Steps 3-4 for the seeds: their solutions bound the tree from the start.
-  for (const Pose2& seed : seeds) search.match_and_refine(seed, HeadingInterval{-heading_tolerance, heading_tolerance}, {});
+  for (const Pose2& seed : options.seeds)
+    search.match_and_refine(seed, HeadingInterval{-options.heading_tolerance, options.heading_tolerance}, {});
 
   // Step 1: every pair of returns with every pair of targets, pruned by binary constraints.
   // The two returns of a pairing come from one frame (one scan: any two), the last frame first.
@@ -329,6 +330,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   //    m - N + 2 returns of each frame (plus spares, against ill-conditioned pairs) suffice;
   //  - a solution not found in the k frames searched has at most one match in each, so at most
   //    k + (returns in the frames left) matches: once that is below N, the search is over.
+  // options.generators caps the first bound: fewer pairs, no longer exhaustive.
   //
   // With several threads, once a solution has set N, a pair of returns' faces are split into
   // blocks searched at once, steps 1-3 against N as it stands when the pair starts; step 4 then
@@ -419,7 +421,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     unsearched -= frame.size();
     const auto generators = [&] {
       const std::size_t missed = echoes.size() - std::min<std::size_t>(echoes.size(), solutions.needed());
-      return std::min(frame.size(), missed + 2 + kSpareGenerators);
+      const std::size_t bound = std::min(frame.size(), missed + 2 + kSpareGenerators);
+      return options.generators > 0 ? std::min<std::size_t>(bound, options.generators) : bound;
     };
     for (std::size_t i = 0; i + 1 < generators() && result.complete; ++i) {
       for (std::size_t j = i + 1; j < generators() && result.complete; ++j) {

@@ -44,15 +44,30 @@ class Relocator {
 
   using Clock = std::chrono::steady_clock;
 
-  // The same search, its solution set first seeded with poses found another way (verified as
-  // verify() does, headings trusted to +-heading_tolerance): the seeds' solutions bound the
-  // tree from its first pairing, and the result is still the exhaustive search's. The search
-  // also stops at `until` (a caller's own deadline, e.g. one segment's), whichever comes first.
-  // `delta` replaces config().delta for this search (>= 0; ConfigError otherwise): a caller that
-  // uses the solutions as hypotheses for more returns to decide keeps the near-best too.
-  RelocationResult relocate(std::span<const Observation> observations, std::span<const Pose2> seeds,
-                            double heading_tolerance, Clock::time_point until = Clock::time_point::max(),
-                            std::optional<int> delta = std::nullopt) const;
+  // What bounds one search besides the config.
+  struct TreeOptions {
+    // Poses found another way, verified first (as verify() does, headings trusted to
+    // +-heading_tolerance): their solutions bound the tree from its first pairing, and the
+    // result is still the exhaustive search's.
+    std::span<const Pose2> seeds;
+    double heading_tolerance = 0.0;
+    // The search also stops here (a caller's own deadline, e.g. one segment's), whichever
+    // comes first with config().deadline_ms.
+    Clock::time_point until = Clock::time_point::max();
+    // Replaces config().delta for this search (>= 0): a caller that uses the solutions as
+    // hypotheses for more returns to decide keeps the near-best too.
+    std::optional<int> delta;
+    // 0: exhaustive (each frame's returns pair among its first m - N + 2, and spares). >= 2:
+    // pairs among each frame's first `generators` returns only (spread around the ring), no
+    // more than that bound: no longer exhaustive, a hypothesis generator for a caller that
+    // verifies the poses with more returns. A pose is still found if two of its matched returns
+    // are among those and fix it.
+    int generators = 0;
+  };
+
+  // The same search, bounded by `options` (ConfigError for a negative delta or generators
+  // other than 0 or >= 2).
+  RelocationResult relocate(std::span<const Observation> observations, const TreeOptions& options) const;
 
   // Steps 3-5 only, from given trial poses (hypotheses found another way, e.g. by aligning a
   // local map): each pose's returns are matched, refined and re-matched, pruned by N/Delta,

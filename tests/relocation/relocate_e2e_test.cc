@@ -148,7 +148,10 @@ TEST(RelocateEndToEnd, SeedsBoundTheSearchButDoNotChangeItsAnswer) {
     const RelocationResult plain = relocator.relocate(obs);
     ASSERT_FALSE(plain.solutions.empty());
     const Pose2 seeds[] = {truth, {truth.x + 3.0, truth.y, truth.theta + 0.5}};
-    const RelocationResult seeded = relocator.relocate(obs, seeds, 5 * kDeg);
+    Relocator::TreeOptions options;
+    options.seeds = seeds;
+    options.heading_tolerance = 5 * kDeg;
+    const RelocationResult seeded = relocator.relocate(obs, options);
     ASSERT_FALSE(seeded.solutions.empty());
     EXPECT_EQ(seeded.solutions[0].matches, plain.solutions[0].matches);
     EXPECT_TRUE(near_pose(seeded.solutions[0].pose, plain.solutions[0].pose, 0.01, 0.5 * kDeg));
@@ -170,7 +173,9 @@ TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
     const Pose2 truth = testing::random_pose(scene, rng);
     const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig::realistic(), rng));
     const RelocationResult exact = relocator.relocate(obs);
-    const RelocationResult near = relocator.relocate(obs, {}, 0.0, Relocator::Clock::time_point::max(), 2);
+    Relocator::TreeOptions options;
+    options.delta = 2;
+    const RelocationResult near = relocator.relocate(obs, options);
     if (exact.solutions.empty()) continue;
     ASSERT_FALSE(near.solutions.empty());
     EXPECT_EQ(near.solutions[0].matches, exact.solutions[0].matches);
@@ -181,7 +186,48 @@ TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
     wider += near.solutions.size() > exact.solutions.size();
   }
   EXPECT_GE(wider, 3);
-  EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, {}, 0.0, Relocator::Clock::time_point::max(), -1), ConfigError);
+  Relocator::TreeOptions negative;
+  negative.delta = -1;
+  EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, negative), ConfigError);
+}
+
+// A search from pairs of the first few returns only (TreeOptions::generators, a hypothesis
+// generator) tries half the pairings of the exhaustive search where the best pose explains
+// about half a scan, and still finds the truth as often (14 of 16): scans of the shipped building5 drive (24
+// sonars, realistic sonar, 120 x 60 m), every 25th frame. With as many generators as returns,
+// it is the exhaustive search.
+TEST(RelocateEndToEnd, AFewGeneratorsFindTheTruthWithFarFewerPairings) {
+  const testing::Dataset d = testing::shipped_dataset("building5", "drive");
+  const Relocator relocator(make_scene(d.map), d.config);
+  int exhaustive_right = 0, few_right = 0;
+  long long exhaustive_pairings = 0, few_pairings = 0;
+  for (int frame = 9; frame < static_cast<int>(d.log.frames.size()); frame += 25) {
+    const Pose2 truth = *d.log.frames[frame].truth;
+    const std::vector<Observation> obs = observations(d.log, frame, frame);
+    const RelocationResult exhaustive = relocator.relocate(obs);
+    Relocator::TreeOptions options;
+    options.generators = 6;
+    const RelocationResult few = relocator.relocate(obs, options);
+    const auto right = [&](const RelocationResult& r) {
+      return !r.solutions.empty() && near_pose(r.solutions[0].pose, truth, 0.1, 5 * kDeg);
+    };
+    exhaustive_right += right(exhaustive);
+    few_right += right(few);
+    exhaustive_pairings += exhaustive.stats.pairings;
+    few_pairings += few.stats.pairings;
+    if (frame == 284) {
+      options.generators = static_cast<int>(obs.size());
+      testing::expect_identical(relocator.relocate(obs, options), exhaustive);
+    }
+  }
+  EXPECT_GE(exhaustive_right, 13);
+  EXPECT_GE(few_right, exhaustive_right - 1);
+  EXPECT_LT(few_pairings * 5, exhaustive_pairings * 3);  // measured: 1.60 M against 3.23 M
+  for (const int bad : {-1, 1}) {
+    Relocator::TreeOptions options;
+    options.generators = bad;
+    EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, options), ConfigError);
+  }
 }
 
 // With several threads the tree splits each pair of returns' faces into blocks (maps of 256
