@@ -25,22 +25,34 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
 
 // Bounding box of the annular sector {r in [r0, r1], bearing in [a0, a1]} around c.
 Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, double a0, double a1) {
+  return sector_box(c, r0, r1, {std::cos(a0), std::sin(a0)}, {std::cos(a1), std::sin(a1)}, a1 - a0);
+}
+
+Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, const Eigen::Vector2d& u0,
+                               const Eigen::Vector2d& u1, double span) {
   Eigen::AlignedBox2d box;
-  if (a1 - a0 >= 2.0 * std::numbers::pi) {
+  if (span >= 2.0 * std::numbers::pi) {
     box.extend(c - Eigen::Vector2d::Constant(r1));
     box.extend(c + Eigen::Vector2d::Constant(r1));
     return box;
   }
-  const Eigen::Vector2d u0(std::cos(a0), std::sin(a0)), u1(std::cos(a1), std::sin(a1));
   for (double r : {r0, r1}) {
     box.extend(c + r * u0);
     box.extend(c + r * u1);
   }
-  // The outer arc's extreme points: bearings that are multiples of 90 degrees inside [a0, a1].
-  const double quarter = 0.5 * std::numbers::pi;
+  // The outer arc's extreme points: the axis directions swept from u0 to u1 counter-clockwise.
+  // Up to half a turn, those left of u0, right of u1 and on the side of u0 + u1 (the sweep's
+  // bisector); beyond, all but those strictly inside the sweep back from u1 to u0 (whose
+  // bisector u0 + u1 is then). Rounding errs towards a larger box.
+  const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+  constexpr double kSlack = 1e-12;
+  const Eigen::Vector2d mid = u0 + u1;
   const Eigen::Vector2d axes[4] = {{1.0, 0.0}, {0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}};
-  for (double k = std::ceil(a0 / quarter); k * quarter <= a1; k += 1.0) {
-    box.extend(c + r1 * axes[static_cast<int>(std::fmod(std::fmod(k, 4.0) + 4.0, 4.0))]);
+  for (const Eigen::Vector2d& d : axes) {
+    const bool swept = span <= std::numbers::pi
+                           ? cross(u0, d) >= -kSlack && cross(d, u1) >= -kSlack && d.dot(mid) >= -kSlack
+                           : !(cross(u1, d) > kSlack && cross(d, u0) > kSlack && d.dot(mid) > kSlack);
+    if (swept) box.extend(c + r1 * d);
   }
   return box;
 }

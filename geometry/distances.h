@@ -15,5 +15,9 @@ double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
 // Bounding box of the annular sector {r in [r0, r1], bearing in [a0, a1]} around c (radians,
 // a0 <= a1; a span of 2 pi or more is the whole disc).
 Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, double a0, double a1);
+// The same, its bearings given as unit vectors u0 (at a0) and u1 (at a0 + span, span >= 0): no
+// trigonometry, for callers that turn the vectors by rotation.
+Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& c, double r0, double r1, const Eigen::Vector2d& u0,
+                               const Eigen::Vector2d& u1, double span);
 
 }  // namespace echoloc

@@ -38,20 +38,28 @@ void Matcher::accept(const Echo& e, const Candidate& c, HeadingInterval& h, std:
   matches.push_back({e.observation, c.target, e.range - c.predicted});
 }
 
-void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h,
+Matcher::Sweep Matcher::sweep(const HeadingInterval& h) const {
+  if (!h.bounded()) return {{1.0, 0.0}, {1.0, 0.0}, 2.0 * std::numbers::pi};
+  const double half = 0.5 * config_.beta, lo = h.lo - half;
+  const double span = std::max(0.0, h.hi + half - lo);  // empty h: no width, and none passes
+  return {{std::cos(lo), std::sin(lo)}, {std::cos(lo + span), std::sin(lo + span)}, span};
+}
+
+void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h, const Sweep& bearings,
                          const std::vector<Match>& matches, std::vector<Candidate>& out) const {
   out.clear();
-  const double half = 0.5 * config_.beta, re = config_.range_tolerance;
-  const double axis = robot.pose.theta + e.heading;
+  const double re = config_.range_tolerance;
   // Reflection points whose bearing some heading in h puts within beta/2 of the axis (Eq. 3.2),
   // at ranges within r_e of R (Eq. 3.3).
-  const double a0 = h.bounded() ? axis + h.lo - half : axis - std::numbers::pi;
-  const double a1 = h.bounded() ? axis + h.hi + half : axis + std::numbers::pi;
+  const Eigen::Vector2d axis = robot.axis(e);
+  const auto turn = [&](const Eigen::Vector2d& v) {
+    return Eigen::Vector2d(axis.x() * v.x() - axis.y() * v.y(), axis.x() * v.y() + axis.y() * v.x());
+  };
   const double r0 = std::max(0.0, e.range - re), r1 = e.range + re;
   const Eigen::Vector2d s = robot.sensor(e);
   thread_local std::vector<int> near;
   near.clear();
-  scene_.query(sector_box(s, r0, r1, a0, std::max(a0, a1)), s, r0, r1, near);  // empty h: none passes
+  scene_.query(sector_box(s, r0, r1, turn(bearings.lo), turn(bearings.hi), bearings.span), s, r0, r1, near);
   Candidate c;
   for (int t : near) {
     if (config_.unique_features &&
@@ -84,14 +92,16 @@ bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, H
   const PlacedPose robot(pose);
   thread_local std::vector<Candidate> found;
   int left = static_cast<int>(echoes.size() - matches.size());  // echoes still to try
+  Sweep cones = sweep(h);  // changes only when a match narrows h
   for (const Echo& e : echoes) {
     if (std::any_of(matches.begin(), matches.end(), [&](const Match& m) { return m.observation == e.observation; }))
       continue;
     --left;
-    candidates(robot, e, h, matches, found);
+    candidates(robot, e, h, cones, matches, found);
     for (const Candidate& c : found)
       if (visible(robot, e, c)) {
         accept(e, c, h, matches);
+        cones = sweep(h);
         break;
       }
     if (static_cast<int>(matches.size()) + left < needed) return false;

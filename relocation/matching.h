@@ -59,8 +59,17 @@ class Matcher {
   };
   // The candidate e:target if it passes Eq. 3.3 and Eq. 3.2 for some heading in h (no occlusion).
   bool candidate(const PlacedPose& robot, const Echo& e, int target, const HeadingInterval& h, Candidate& c) const;
-  // All geometric candidates for echo e, closest first.
-  void candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h,
+  // The bearings of reflection points, relative to a sensor's axis, that some heading in h puts
+  // within beta/2 of the axis (Eq. 3.2): from `lo`, `span` radians counter-clockwise (a whole
+  // turn for an unbounded h), as unit vectors, so that each return's sector is turned to its
+  // axis without trigonometry.
+  struct Sweep {
+    Eigen::Vector2d lo{1.0, 0.0}, hi{1.0, 0.0};
+    double span = 0.0;
+  };
+  Sweep sweep(const HeadingInterval& h) const;
+  // All geometric candidates for echo e, closest first (`bearings` is sweep(h)).
+  void candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h, const Sweep& bearings,
                   const std::vector<Match>& matches, std::vector<Candidate>& out) const;
   bool visible(const PlacedPose& robot, const Echo& e, const Candidate& c) const;
   void accept(const Echo& e, const Candidate& c, HeadingInterval& h, std::vector<Match>& matches) const;

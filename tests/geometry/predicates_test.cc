@@ -39,27 +39,42 @@ TEST(Orientation, FilterAgreesWithTheExactPredicate) {
   EXPECT_GT(naive_wrong, 100);  // the near-degenerate cases were hard ones
 }
 
+// The box holds every sampled point of the sector and no side lies beyond them by more than
+// the sampling's sag.
+void expect_holds_and_touches(const V& c, double r0, double r1, double a0, double a1, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  const Eigen::AlignedBox2d box = sector_box(c, r0, r1, a0, a1);
+  Eigen::AlignedBox2d sampled;
+  for (int s = 0; s <= 400; ++s) {
+    const double a = a0 + (a1 - a0) * s / 400.0;
+    for (double r : {r0, r0 + unit(rng) * (r1 - r0), r1}) {  // the extremes lie on the arcs
+      const V x = c + r * V(std::cos(a), std::sin(a));
+      sampled.extend(x);
+      ASSERT_TRUE(box.exteriorDistance(x) < 1e-9) << a0 << " " << a1;
+    }
+  }
+  const double sag = r1 * (1.0 - std::cos(0.5 * (a1 - a0) / 400.0)) + 1e-9;
+  EXPECT_LE((box.min() - sampled.min()).cwiseAbs().maxCoeff(), sag) << a0 << " " << a1;
+  EXPECT_LE((box.max() - sampled.max()).cwiseAbs().maxCoeff(), sag) << a0 << " " << a1;
+}
+
 TEST(SectorBox, HoldsTheSectorAndTouchesIt) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> coord(-20, 20), radius(0, 10), angle(-10, 10), span(0, 7), unit(0, 1);
+  std::uniform_real_distribution<double> coord(-20, 20), radius(0, 10), angle(-10, 10), span(0, 7);
   for (int k = 0; k < 500; ++k) {
-    const V c(coord(rng), coord(rng));
-    const double r0 = radius(rng), r1 = r0 + radius(rng), a0 = angle(rng), a1 = a0 + span(rng);
-    const Eigen::AlignedBox2d box = sector_box(c, r0, r1, a0, a1);
-    Eigen::AlignedBox2d sampled;
-    for (int s = 0; s <= 400; ++s) {
-      const double a = a0 + (a1 - a0) * s / 400.0;
-      for (double r : {r0, r0 + unit(rng) * (r1 - r0), r1}) {  // the extremes lie on the arcs
-        const V x = c + r * V(std::cos(a), std::sin(a));
-        sampled.extend(x);
-        ASSERT_TRUE(box.exteriorDistance(x) < 1e-9) << k;
-      }
-    }
-    // Tight: no side lies beyond the sector by more than the sampling's sag.
-    const double sag = r1 * (1.0 - std::cos(0.5 * (a1 - a0) / 400.0)) + 1e-9;
-    EXPECT_LE((box.min() - sampled.min()).cwiseAbs().maxCoeff(), sag) << k;
-    EXPECT_LE((box.max() - sampled.max()).cwiseAbs().maxCoeff(), sag) << k;
+    const double r0 = radius(rng), a0 = angle(rng);
+    expect_holds_and_touches(V(coord(rng), coord(rng)), r0, r0 + radius(rng), a0, a0 + span(rng), rng);
   }
+}
+
+// Spans where the sweep test of the axis directions changes form (none, half a turn, a whole
+// one), and sectors that start or end on an axis direction.
+TEST(SectorBox, HoldsTheSectorAtTheAwkwardSpans) {
+  std::mt19937_64 rng(12);
+  const double pi = std::numbers::pi;
+  for (const double span : {0.0, 1e-9, 0.5 * pi, pi - 1e-9, pi, pi + 1e-9, 1.5 * pi, 2 * pi - 1e-9})
+    for (const double a0 : {0.0, 0.5 * pi, -pi, 0.3, -2.0})
+      expect_holds_and_touches(V(1.0, -2.0), 0.5, 3.0, a0, a0 + span, rng);
 }
 
 }  // namespace
