@@ -63,9 +63,9 @@ struct SegmentConfig {
   // is missed only if fewer than two of its matched returns are among those. Where the
   // verified poses still leave the whole tree looking needed, the last frame's exhaustive
   // search follows first (rescan_delta). On the simulated drives (W = 10-40) 6 cut the
-  // instructions of building5 by 12-35 % and of the 250 m corridor by 4-40 %, with the same
-  // top-1 successes there and on real CSAIL, Intel and Infinite Corridor sonar; 4 multiplied
-  // building5's at 10 frames by 7. 0: the exhaustive search.
+  // instructions of building5 by 11-34 % and of the 250 m corridor by 3-39 %, with the same
+  // top-1 successes there and on real CSAIL, Intel and Infinite Corridor sonar; with 4,
+  // building5's at 10 frames rose 7-fold. 0: the exhaustive search.
   int scan_generators = 6;
   // Before the whole tree, the last frame's exhaustive search, keeping every pose within this
   // many matches of its best (that search's Delta): a sparse frame's best pose is often a
