@@ -141,6 +141,27 @@ TEST(SegmentRelocation, VerifiedPosesConvergeBeforeTheWholeTreeIsJudgedNeeded) {
   EXPECT_EQ(staged.stats.pairings, unconverged.stats.pairings);
 }
 
+TEST(SegmentRelocation, ALastFramesSearchFromSixGeneratorsFindsTheSamePlaceWithFewerPairings) {
+  // The building5 drive's windows ending at frames 184, 209, 259 and 284 (10 frames): their
+  // aligned poses explain too little (under scan_below), so the last frame's own search adds
+  // hypotheses. Pairing only that frame's first 6 returns (the default) ends every window right,
+  // as the frame's exhaustive search (scan_generators = 0) does, with half the pairings in all.
+  const testing::Dataset d = testing::shipped_dataset("building5", "drive");
+  SegmentConfig exhaustive;
+  exhaustive.scan_generators = 0;
+  long long few_pairings = 0, all_pairings = 0;
+  for (const int last : {184, 209, 259, 284}) {
+    const Pose2 truth = *d.log.frames[last].truth;
+    const RelocationResult few = relocate_window(d, last - 9, last, SegmentConfig{});
+    const RelocationResult all = relocate_window(d, last - 9, last, exhaustive);
+    EXPECT_TRUE(right(few, truth)) << last;
+    EXPECT_TRUE(right(all, truth)) << last;
+    few_pairings += few.stats.pairings;
+    all_pairings += all.stats.pairings;
+  }
+  EXPECT_LT(few_pairings * 5, all_pairings * 3);  // measured: 0.56 M against 1.16 M
+}
+
 TEST(SegmentRelocation, AWeakShareOfFewReturnsDoesNotEndTheSearch) {
   // The real Intel log's window of frames 460-469 (48 returns of the front sonars, pseudo-sonar
   // from the laser): the near-best poses of its last frame hold a wrong place explaining 25 of
