@@ -85,7 +85,8 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     for (const Solution& s : aligned.solutions) poses.push_back(s.pose);
     tally(aligned);
   }
-  RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance);
+  Relocator::Verified verified;  // each pose of `poses` is verified once
+  RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance, verified);
   // Stage 2: too little explained, so the interpretation tree over one frame's returns (a
   // single scan, carried into the last frame like every return) adds its poses, verified with
   // the others; the last frame, then the fullest others, until enough is explained.
@@ -98,7 +99,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
     tally(result);
-    result = relocator_.verify(observations, poses, segment_.heading_tolerance);
+    result = relocator_.verify(observations, poses, segment_.heading_tolerance, verified);
     if (result.solutions.empty()) result.solutions = scan.solutions;
     return scan;
   };

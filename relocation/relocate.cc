@@ -275,25 +275,32 @@ struct Relocator::Search {
 
 RelocationResult Relocator::verify(std::span<const Observation> observations, std::span<const Pose2> poses,
                                    double heading_tolerance) const {
+  Verified verified;
+  return verify(observations, poses, heading_tolerance, verified);
+}
+
+RelocationResult Relocator::verify(std::span<const Observation> observations, std::span<const Pose2> poses,
+                                   double heading_tolerance, Verified& verified) const {
   // Each pose is matched and refined on its own (its own refinement cache, N at its initial
   // value), so the poses split over threads; their solutions then enter one solution set in
   // pose order. The result is the same for any thread count.
+  const std::size_t known = verified.solutions.size(), fresh = poses.size() - std::min(known, poses.size());
+  if (known > poses.size()) throw InputError("verify: more poses verified before than given");
   const Search shared(*this, observations, config_.delta);
-  std::vector<std::vector<Solution>> found(poses.size());
-  std::vector<SearchStats> stats(poses.size());
-  WorkerPool pool(std::clamp<int>(static_cast<int>(poses.size()), 1, thread_count(config_.threads)));
-  pool.run(poses.size(), [&](std::size_t k) {
+  verified.solutions.resize(poses.size());
+  std::vector<SearchStats> stats(fresh);
+  WorkerPool pool(std::clamp<int>(static_cast<int>(fresh), 1, thread_count(config_.threads)));
+  pool.run(fresh, [&](std::size_t k) {
     Search search(shared);
-    search.match_and_refine(poses[k], HeadingInterval{-heading_tolerance, heading_tolerance}, {});
-    found[k] = search.solutions.take();
+    search.match_and_refine(poses[known + k], HeadingInterval{-heading_tolerance, heading_tolerance}, {});
+    verified.solutions[known + k] = search.solutions.take();
     stats[k] = search.result.stats;
   });
   Search merged(shared);
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    for (Solution& s : found[k]) merged.solutions.add(std::move(s));
-    merged.result.stats += stats[k];
-  }
-  merged.result.stats.trial_poses += static_cast<long long>(poses.size());
+  for (const std::vector<Solution>& found : verified.solutions)
+    for (const Solution& s : found) merged.solutions.add(s);
+  for (const SearchStats& s : stats) merged.result.stats += s;
+  merged.result.stats.trial_poses += static_cast<long long>(fresh);
   return merged.finish();
 }
 

@@ -77,6 +77,17 @@ class Relocator {
   RelocationResult verify(std::span<const Observation> observations, std::span<const Pose2> poses,
                           double heading_tolerance) const;
 
+  // What verify() found for each pose. A pose is matched and refined on its own, so its
+  // solutions never change: a caller whose list of poses grows (a segment's stages) keeps them.
+  struct Verified {
+    std::vector<std::vector<Solution>> solutions;  // per pose, in pose order
+  };
+  // verify() of all `poses`, the first verified.solutions.size() of which an earlier call with
+  // `verified` verified (the same observations and tolerance); `verified` gains the others,
+  // and the result's stats count only their work. InputError if `verified` holds more poses.
+  RelocationResult verify(std::span<const Observation> observations, std::span<const Pose2> poses,
+                          double heading_tolerance, Verified& verified) const;
+
   // When a search started at `start` must stop: start + config().deadline_ms, or never.
   Clock::time_point deadline(Clock::time_point start) const;
 

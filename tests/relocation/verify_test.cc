@@ -11,7 +11,9 @@
 
 #include "data/observations.h"
 #include "relocation/relocate.h"
+#include "geometry/errors.h"
 #include "support/datasets.h"
+#include "support/identical.h"
 
 namespace echoloc {
 namespace {
@@ -43,6 +45,33 @@ TEST(Verify, APoseNearTheTruthOfAFortyFrameWindowComesBackToIt) {
     }
   }
   EXPECT_EQ(windows, 15);
+}
+
+// A growing list of poses verified in steps (Relocator::Verified) gives what one call over the
+// whole list gives, bit for bit, and each step does only its new poses' work.
+TEST(Verify, AGrowingListVerifiedInStepsIsTheListVerifiedAtOnce) {
+  const testing::Dataset d = testing::shipped_dataset("building5", "drive");
+  const Relocator relocator(make_scene(d.map), d.config);
+  const std::vector<Observation> obs = observations(d.log, 130, 139);
+  const Pose2 truth = *d.log.frames[139].truth;
+  const std::vector<Pose2> poses = {{truth.x + 3.0, truth.y, truth.theta},
+                                    {truth.x + 0.04, truth.y - 0.03, truth.theta + 1.0 * kDeg},
+                                    {truth.x, truth.y + 2.0, truth.theta + 0.5},
+                                    {truth.x - 0.02, truth.y, truth.theta - 0.5 * kDeg}};
+  const RelocationResult once = relocator.verify(obs, poses, 5.0 * kDeg);
+  Relocator::Verified verified;
+  const RelocationResult first = relocator.verify(obs, std::span(poses).first(2), 5.0 * kDeg, verified);
+  const RelocationResult stepped = relocator.verify(obs, poses, 5.0 * kDeg, verified);
+  EXPECT_EQ(first.stats.trial_poses, 2);
+  EXPECT_EQ(stepped.stats.trial_poses, 2);
+  EXPECT_GT(first.stats.refined, 0);
+  EXPECT_EQ(first.stats.refined + stepped.stats.refined, once.stats.refined);
+  RelocationResult same_work = stepped;
+  same_work.stats.refined = once.stats.refined;  // compared above
+  testing::expect_identical(same_work, once);
+  ASSERT_FALSE(once.solutions.empty());
+  EXPECT_LT(std::hypot(once.solutions[0].pose.x - truth.x, once.solutions[0].pose.y - truth.y), 0.1);
+  EXPECT_THROW(relocator.verify(obs, std::span(poses).first(1), 5.0 * kDeg, verified), InputError);
 }
 
 }  // namespace
