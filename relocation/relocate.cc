@@ -284,8 +284,9 @@ RelocationResult Relocator::verify(std::span<const Observation> observations, st
   // Each pose is matched and refined on its own (its own refinement cache, N at its initial
   // value), so the poses split over threads; their solutions then enter one solution set in
   // pose order. The result is the same for any thread count.
-  const std::size_t known = verified.solutions.size(), fresh = poses.size() - std::min(known, poses.size());
+  const std::size_t known = verified.solutions.size();
   if (known > poses.size()) throw InputError("verify: more poses verified before than given");
+  const std::size_t fresh = poses.size() - known;
   const Search shared(*this, observations, config_.delta);
   verified.solutions.resize(poses.size());
   std::vector<SearchStats> stats(fresh);
