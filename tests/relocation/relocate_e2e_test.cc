@@ -193,9 +193,9 @@ TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
 
 // A search from pairs of the first few returns only (TreeOptions::generators, a hypothesis
 // generator) tries half the pairings of the exhaustive search where the best pose explains
-// about half a scan, and still finds the truth as often (14 of 16): scans of the shipped building5 drive (24
-// sonars, realistic sonar, 120 x 60 m), every 25th frame. With as many generators as returns,
-// it is the exhaustive search.
+// about half a scan, and still finds the truth as often (14 of 16): scans of the shipped
+// building5 drive (24 sonars, realistic sonar, 120 x 60 m), every 25th frame. With as many
+// generators as returns, it is the exhaustive search.
 TEST(RelocateEndToEnd, AFewGeneratorsFindTheTruthWithFarFewerPairings) {
   const testing::Dataset d = testing::shipped_dataset("building5", "drive");
   const Relocator relocator(make_scene(d.map), d.config);

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "data/observations.h"
-#include "relocation/relocate.h"
 #include "geometry/errors.h"
+#include "relocation/relocate.h"
 #include "support/datasets.h"
 #include "support/identical.h"
 
