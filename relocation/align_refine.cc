@@ -1,26 +1,34 @@
 #include "relocation/align_refine.h"
 
+#include <ceres/ceres.h>
+
+#include <utility>
+
+#include "relocation/stacked_cost.h"
+
 namespace echoloc::alignment {
 
 Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points,
                   const std::vector<LineTerm>& lines, double loss_scale) {
+  if (points.empty() && lines.empty()) return initial;
   double pose[3] = {initial.x, initial.y, initial.theta};
-
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
   ceres::HuberLoss huber(loss_scale > 0.0 ? loss_scale : 1.0);
-  ceres::LossFunction* loss = loss_scale > 0.0 ? &huber : nullptr;
-  for (const PointTerm& t : points) {
-    problem.AddResidualBlock(PointToPointError::Create(t.local, t.global), loss, pose);
+  const ceres::LossFunction* loss = loss_scale > 0.0 ? &huber : nullptr;
+  // One residual block per kind of term, the loss on each term (relocation/stacked_cost.h).
+  ceres::Problem problem;
+  if (!points.empty()) {
+    std::vector<PointToPointError> terms;
+    for (const PointTerm& t : points) terms.emplace_back(t.local, t.global);
+    problem.AddResidualBlock(new StackedCost<PointToPointError, 2>(std::move(terms), loss), nullptr, pose);
   }
-  for (const LineTerm& t : lines) {
-    problem.AddResidualBlock(PointToLineError::Create(t.endpoint, t.n, t.c), loss, pose);
+  if (!lines.empty()) {
+    std::vector<PointToLineError> terms;
+    for (const LineTerm& t : lines) terms.emplace_back(t.endpoint, t.n, t.c);
+    problem.AddResidualBlock(new StackedCost<PointToLineError, 1>(std::move(terms), loss), nullptr, pose);
   }
-  if (problem.NumResidualBlocks() == 0) return initial;
 
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   options.max_num_iterations = 25;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;

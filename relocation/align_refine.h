@@ -1,10 +1,9 @@
 #pragma once
 // Internal to relocation/align*.cc (and its tests): step 4 of map-vs-map alignment, the
 // least-squares refinement of the pose (x, y, theta) of the local map in the global frame from
-// matched features, with Ceres (autodiff, optional Huber loss).
-#include <ceres/ceres.h>
-
+// matched features, with Ceres (autodiff, optional Huber loss; relocation/stacked_cost.h).
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "geometry/pose2.h"
@@ -26,10 +25,6 @@ struct PointToPointError {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
-    return new ceres::AutoDiffCostFunction<PointToPointError, 2, 3>(new PointToPointError(p, q));
-  }
-
   Eigen::Vector2d p, q;
 };
 
@@ -49,10 +44,6 @@ struct PointToLineError {
     const T y = sn * e.x() + cs * e.y() + pose[1];
     r[0] = n.x() * x + n.y() * y - c;
     return true;
-  }
-
-  static ceres::CostFunction* Create(const Eigen::Vector2d& e, const Eigen::Vector2d& n, double c) {
-    return new ceres::AutoDiffCostFunction<PointToLineError, 1, 3>(new PointToLineError(e, n, c));
   }
 
   Eigen::Vector2d e, n;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+
+#include "relocation/stacked_cost.h"
 
 namespace echoloc {
 
@@ -66,32 +69,29 @@ bool BearingCost::operator()(const T* pose, T* residual) const {
   return true;
 }
 
-ceres::CostFunction* RangeCost::Create(const Echo& e, const ResidualTarget& t, double sigma) {
-  return new ceres::AutoDiffCostFunction<RangeCost, 1, 3>(new RangeCost(e, t, sigma));
-}
-
-ceres::CostFunction* BearingCost::Create(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma,
-                                         double cone_sigma) {
-  return new ceres::AutoDiffCostFunction<BearingCost, 2, 3>(new BearingCost(e, t, beta, bearing_sigma, cone_sigma));
-}
-
 Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std::vector<Match>& matches,
                     const Pose2& start, const RelocationConfig& config) {
+  if (matches.empty()) return {{start.x, start.y, wrap_angle(start.theta)}, 0.0};
   double pose[3] = {start.x, start.y, start.theta};
-  ceres::Problem problem;
   std::vector<std::pair<const Echo*, ResidualTarget>> terms;
+  std::vector<RangeCost> ranges;
+  std::vector<BearingCost> bearings;
   for (const Match& m : matches) {
     const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
     const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
     terms.emplace_back(&*e, t);
-    ceres::LossFunction* loss = nullptr;
-    if (config.loss == RobustLoss::Huber) loss = new ceres::HuberLoss(config.loss_scale);
-    if (config.loss == RobustLoss::Cauchy) loss = new ceres::CauchyLoss(config.loss_scale);
-    problem.AddResidualBlock(RangeCost::Create(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range), loss, pose);
-    problem.AddResidualBlock(BearingCost::Create(*e, t, config.beta, config.bearing_sigma, config.angle_sigma), nullptr, pose);
+    ranges.emplace_back(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range);
+    bearings.emplace_back(*e, t, config.beta, config.bearing_sigma, config.angle_sigma);
   }
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (config.loss == RobustLoss::Huber) loss = std::make_unique<ceres::HuberLoss>(config.loss_scale);
+  if (config.loss == RobustLoss::Cauchy) loss = std::make_unique<ceres::CauchyLoss>(config.loss_scale);
+  // Two residual blocks, not two per match (relocation/stacked_cost.h); the loss on the ranges.
+  ceres::Problem problem;
+  problem.AddResidualBlock(new StackedCost<RangeCost, 1>(std::move(ranges), loss.get()), nullptr, pose);
+  problem.AddResidualBlock(new StackedCost<BearingCost, 2>(std::move(bearings), nullptr), nullptr, pose);
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   options.max_num_iterations = 20;
   options.logging_type = ceres::SILENT;
   options.num_threads = 1;

@@ -1,6 +1,7 @@
 #pragma once
 // Step 4 of Algorithm 1: least-squares refinement of the robot pose (x, y, theta) over all
-// matched returns, with Ceres.
+// matched returns, with Ceres (the terms of all matches as two residual blocks:
+// relocation/stacked_cost.h).
 //
 // For a return of range R from the sensor mounted at (s, theta_s) on the robot, with the
 // robot at pose (P, theta), the sensor is at p = P + R(theta) s and the residuals are
@@ -45,7 +46,6 @@ struct RangeCost {
   RangeCost(const Echo& e, const ResidualTarget& t, double sigma) : e_(e), t_(t), sigma_(sigma) {}
   template <class T>
   bool operator()(const T* pose, T* residual) const;
-  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, double sigma);
 
  private:
   Echo e_;
@@ -57,8 +57,6 @@ struct BearingCost {
   BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma);
   template <class T>
   bool operator()(const T* pose, T* residual) const;
-  static ceres::CostFunction* Create(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma,
-                                     double cone_sigma);
 
  private:
   Echo e_;

@@ -15,6 +15,8 @@
 
 #include "geometry/errors.h"
 #include "relocation/align_refine.h"
+#include "relocation/stacked_cost.h"
+#include "support/jacobians.h"
 
 namespace echoloc {
 namespace {
@@ -29,47 +31,19 @@ bool near_pose(const Pose2& a, const Pose2& b, double metres, double radians) {
 
 // ------------------------------------------------------------------ (a) cost functions
 
-// Compares the autodiff Jacobian of a cost function over the pose (x, y, theta) with central
-// differences of its residuals.
-void expect_jacobian_matches_central_differences(const ceres::CostFunction& cost,
-                                                 const double pose[3]) {
-  const int m = cost.num_residuals();
-  ASSERT_EQ(cost.parameter_block_sizes().size(), 1u);
-  ASSERT_EQ(cost.parameter_block_sizes()[0], 3);
-  std::vector<double> r(m), jacobian(m * 3);
-  const double* parameters[] = {pose};
-  double* jacobians[] = {jacobian.data()};
-  ASSERT_TRUE(cost.Evaluate(parameters, r.data(), jacobians));
-  const double h = 1e-6;
-  for (int k = 0; k < 3; ++k) {
-    double plus[3] = {pose[0], pose[1], pose[2]}, minus[3] = {pose[0], pose[1], pose[2]};
-    plus[k] += h;
-    minus[k] -= h;
-    std::vector<double> rp(m), rm(m);
-    const double* pp[] = {plus};
-    const double* pm[] = {minus};
-    ASSERT_TRUE(cost.Evaluate(pp, rp.data(), nullptr));
-    ASSERT_TRUE(cost.Evaluate(pm, rm.data(), nullptr));
-    for (int i = 0; i < m; ++i) {
-      const double numeric = (rp[i] - rm[i]) / (2.0 * h);
-      EXPECT_NEAR(jacobian[i * 3 + k], numeric, 1e-6) << "residual " << i << ", parameter " << k;
-    }
-  }
-}
-
 TEST(AlignCost, AutodiffJacobiansMatchCentralDifferences) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-5.0, 5.0), angle(-3.1, 3.1);
   for (int trial = 0; trial < 20; ++trial) {
     const double pose[3] = {u(rng), u(rng), angle(rng)};
     const Vector2d p(u(rng), u(rng)), q(u(rng), u(rng));
-    std::unique_ptr<ceres::CostFunction> point(alignment::PointToPointError::Create(p, q));
-    expect_jacobian_matches_central_differences(*point, pose);
+    const StackedCost<alignment::PointToPointError, 2> point({{p, q}}, nullptr);
+    testing::expect_jacobian_matches_central_differences(point, pose, "point");
 
     const double a = angle(rng);
     const Vector2d n(std::cos(a), std::sin(a));
-    std::unique_ptr<ceres::CostFunction> line(alignment::PointToLineError::Create(p, n, u(rng)));
-    expect_jacobian_matches_central_differences(*line, pose);
+    const StackedCost<alignment::PointToLineError, 1> line({{p, n, u(rng)}}, nullptr);
+    testing::expect_jacobian_matches_central_differences(line, pose, "line");
   }
 }
 
@@ -78,17 +52,12 @@ TEST(AlignCost, ResidualsVanishAtTheTruePose) {
   const Vector2d p(0.3, 2.0);
   const double pose[3] = {truth.x, truth.y, truth.theta};
   double r[2];
-  const double* parameters[] = {pose};
-  std::unique_ptr<ceres::CostFunction> point(
-      alignment::PointToPointError::Create(p, truth.transform(p)));
-  point->Evaluate(parameters, r, nullptr);
+  ASSERT_TRUE(alignment::PointToPointError(p, truth.transform(p))(pose, r));
   EXPECT_NEAR(r[0], 0.0, 1e-12);
   EXPECT_NEAR(r[1], 0.0, 1e-12);
   // The line through truth(p) with normal n.
   const Vector2d n(0.6, 0.8);
-  std::unique_ptr<ceres::CostFunction> line(
-      alignment::PointToLineError::Create(p, n, n.dot(truth.transform(p))));
-  line->Evaluate(parameters, r, nullptr);
+  ASSERT_TRUE(alignment::PointToLineError(p, n, n.dot(truth.transform(p)))(pose, r));
   EXPECT_NEAR(r[0], 0.0, 1e-12);
 }
 

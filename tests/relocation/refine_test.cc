@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -14,6 +13,8 @@
 #include "data/rings.h"
 #include "geometry/scene.h"
 #include "geometry/sonar_model.h"
+#include "relocation/stacked_cost.h"
+#include "support/jacobians.h"
 #include "support/scenes.h"
 
 namespace echoloc {
@@ -24,28 +25,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 // ---------------------------------------------------------------- Jacobians
-
-// Residuals and Jacobian (row-major, kResiduals x 3) of a cost function at pose x.
-template <int kResiduals>
-void evaluate(const ceres::CostFunction& cost, const double* x, double* r, double* j) {
-  const double* params[] = {x};
-  double* jacobians[] = {j};
-  ASSERT_TRUE(cost.Evaluate(params, r, jacobians));
-}
-
-template <int kResiduals>
-void expect_same_jacobian(const ceres::CostFunction& autodiff, const ceres::CostFunction& numeric, const double* x,
-                          const char* what) {
-  double ra[kResiduals], rn[kResiduals], ja[kResiduals * 3], jn[kResiduals * 3];
-  evaluate<kResiduals>(autodiff, x, ra, ja);
-  evaluate<kResiduals>(numeric, x, rn, jn);
-  double scale = 1.0;
-  for (double v : ja) scale = std::max(scale, std::abs(v));
-  for (int k = 0; k < kResiduals; ++k) EXPECT_NEAR(ra[k], rn[k], 1e-12 * std::max(1.0, std::abs(ra[k]))) << what;
-  for (int k = 0; k < kResiduals * 3; ++k)
-    EXPECT_NEAR(ja[k], jn[k], 1e-6 * scale) << what << " entry " << k << " at (" << x[0] << ", " << x[1] << ", "
-                                            << x[2] << ")";
-}
 
 // The echo of one return of the sensor mounted at `mount`.
 Echo echo_of(const Pose2& mount, double range) {
@@ -96,10 +75,9 @@ TEST(RangeCost, AutoDiffJacobianMatchesCentralDifferences) {
     for (int k = 0; k < 50; ++k) {
       const Echo e = echo_of(ring[sensor(rng)], range(rng));
       const double sigma = 0.02;
-      std::unique_ptr<ceres::CostFunction> autodiff(RangeCost::Create(e, t, sigma));
-      ceres::NumericDiffCostFunction<RangeCost, ceres::CENTRAL, 1, 3> numeric(new RangeCost(e, t, sigma));
+      const StackedCost<RangeCost, 1> cost({RangeCost(e, t, sigma)}, nullptr);
       const double x[3] = {xy(rng), xy(rng), th(rng)};
-      expect_same_jacobian<1>(*autodiff, numeric, x, what);
+      testing::expect_jacobian_matches_central_differences(cost, x, what);
     }
   }
 }
@@ -135,9 +113,8 @@ TEST(BearingCost, AutoDiffJacobianMatchesCentralDifferencesAwayFromTheKink) {
       if (std::abs(std::abs(off) - 0.5 * beta) < 0.02 || std::abs(off) > kPi - 0.02) continue;
       ++tested;
       outside += std::abs(off) > 0.5 * beta;
-      std::unique_ptr<ceres::CostFunction> autodiff(BearingCost::Create(e, t, beta, bearing_sigma, sigma));
-      ceres::NumericDiffCostFunction<BearingCost, ceres::CENTRAL, 2, 3> numeric(new BearingCost(e, t, beta, bearing_sigma, sigma));
-      expect_same_jacobian<2>(*autodiff, numeric, x, what);
+      const StackedCost<BearingCost, 2> cost({BearingCost(e, t, beta, bearing_sigma, sigma)}, nullptr);
+      testing::expect_jacobian_matches_central_differences(cost, x, what);
     }
     EXPECT_GT(outside, 5) << what;  // both branches of the cone term were checked
     EXPECT_LT(outside, 50) << what;
