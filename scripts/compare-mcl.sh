@@ -7,7 +7,9 @@
 #   ENVS="building1" WINDOWS="20" bash scripts/compare-mcl.sh
 #   ENVS="infinite_corridor_real csail_real" bash scripts/compare-mcl.sh   # the real logs
 # ENVS, WINDOWS, PARTICLES and KLD_PARTICLES (empty: no KLD runs) override the matrix;
-# ECHOLOC=path picks the executable (default build/bin/echoloc).
+# ECHOLOC=path picks the executable (default build/bin/echoloc). Both methods run on one thread
+# (MCL weighs its particles on one by default); SEARCH_THREADS=0 gives the search every core
+# (the same results, sooner, for some more CPU).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${ECHOLOC:-build/bin/echoloc}
@@ -15,6 +17,7 @@ envs=${ENVS:-"building1 building5 infinite_corridor infinite_corridor_real"}
 windows=${WINDOWS:-"1 10 20 40"}
 particles=${PARTICLES:-"1000 10000 50000"}
 kld=${KLD_PARTICLES-"50000"}
+search_threads=${SEARCH_THREADS:-1}
 out=${OUT:-build/compare-mcl.jsonl}
 mkdir -p "$(dirname "$out")"
 : > "$out"
@@ -37,7 +40,7 @@ for env in $envs; do
       r=$("$bin" evaluate --map "$map" --log "$log" --window "$w" --stride "$stride" --json "$@")
       echo "{\"env\": \"$env\", \"window\": $w, \"method\": \"$label\", \"particles\": $n, \"r\": $r}" >> "$out"
     }
-    run search 0
+    run search 0 --threads "$search_threads"
     for n in $particles; do run mcl "$n" --method mcl --particles "$n"; done
     if [ "$w" -gt 1 ]; then
       for n in $kld; do run mcl-kld "$n" --method mcl --particles "$n" --mcl-kld; done
