@@ -28,7 +28,7 @@ Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points,
   }
 
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // three parameters: a 3 x 3 system
   options.max_num_iterations = 25;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;

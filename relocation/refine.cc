@@ -91,7 +91,7 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
   problem.AddResidualBlock(new StackedCost<RangeCost, 1>(std::move(ranges), loss.get()), nullptr, pose);
   problem.AddResidualBlock(new StackedCost<BearingCost, 2>(std::move(bearings), nullptr), nullptr, pose);
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // three parameters: a 3 x 3 system
   options.max_num_iterations = 20;
   options.logging_type = ceres::SILENT;
   options.num_threads = 1;
