@@ -1,7 +1,8 @@
 #pragma once
 // Internal to relocation/align*.cc (and its tests): step 4 of map-vs-map alignment, the
 // least-squares refinement of the pose (x, y, theta) of the local map in the global frame from
-// matched features, with Ceres (autodiff, optional Huber loss; relocation/stacked_cost.h).
+// matched features, with Ceres's TinySolver (autodiff, optional Huber loss;
+// relocation/stacked_cost.h).
 #include <Eigen/Core>
 #include <cmath>
 #include <vector>

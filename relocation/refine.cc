@@ -86,17 +86,12 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
   std::unique_ptr<ceres::LossFunction> loss;
   if (config.loss == RobustLoss::Huber) loss = std::make_unique<ceres::HuberLoss>(config.loss_scale);
   if (config.loss == RobustLoss::Cauchy) loss = std::make_unique<ceres::CauchyLoss>(config.loss_scale);
-  // Two residual blocks, not two per match (relocation/stacked_cost.h); the loss on the ranges.
-  ceres::Problem problem;
-  problem.AddResidualBlock(new StackedCost<RangeCost, 1>(std::move(ranges), loss.get()), nullptr, pose);
-  problem.AddResidualBlock(new StackedCost<BearingCost, 2>(std::move(bearings), nullptr), nullptr, pose);
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // three parameters: a 3 x 3 system
-  options.max_num_iterations = 20;
-  options.logging_type = ceres::SILENT;
-  options.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  // The terms of all matches as two stacked blocks, the loss on the ranges
+  // (relocation/stacked_cost.h).
+  PoseProblem problem;
+  problem.add<RangeCost, 1>(std::move(ranges), loss.get());
+  problem.add<BearingCost, 2>(std::move(bearings), nullptr);
+  problem.solve(pose, 20);  // false: no finite solution, the start is kept
 
   Refined out{{pose[0], pose[1], wrap_angle(pose[2])}, 0.0};
   double sum = 0.0;
@@ -112,7 +107,9 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
 }  // namespace echoloc
 
 namespace echoloc {
-// For numeric-derivative checks and plain evaluation.
+// For plain evaluation and the stacked costs of other translation units (tests).
 template bool RangeCost::operator()<double>(const double*, double*) const;
 template bool BearingCost::operator()<double>(const double*, double*) const;
+template bool RangeCost::operator()<ceres::Jet<double, 3>>(const ceres::Jet<double, 3>*, ceres::Jet<double, 3>*) const;
+template bool BearingCost::operator()<ceres::Jet<double, 3>>(const ceres::Jet<double, 3>*, ceres::Jet<double, 3>*) const;
 }  // namespace echoloc

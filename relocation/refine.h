@@ -1,6 +1,6 @@
 #pragma once
 // Step 4 of Algorithm 1: least-squares refinement of the robot pose (x, y, theta) over all
-// matched returns, with Ceres (the terms of all matches as two residual blocks:
+// matched returns, with Ceres's TinySolver (the terms of all matches as two stacked blocks:
 // relocation/stacked_cost.h).
 //
 // For a return of range R from the sensor mounted at (s, theta_s) on the robot, with the

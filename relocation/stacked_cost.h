@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -75,6 +76,36 @@ class StackedCost final : public ceres::CostFunction {
   std::vector<Term> terms_;
   const ceres::LossFunction* loss_;
   int rows_;  // residuals per term
+};
+
+// The terms of a pose refinement, of one or more kinds (one StackedCost each), solved by
+// Levenberg-Marquardt on the 3 x 3 normal equations with Ceres's TinySolver
+// (ceres/tiny_solver.h): the same trust-region rule as Ceres's full solver, without its
+// per-solve preparation (programs, evaluators, linear solvers, summaries), which cost more
+// than a small problem's iterations.
+class PoseProblem {
+ public:
+  template <class Term, int kResiduals>
+  void add(std::vector<Term> terms, const ceres::LossFunction* loss) {
+    if (terms.empty()) return;
+    costs_.push_back(std::make_unique<StackedCost<Term, kResiduals>>(std::move(terms), loss));
+    rows_ += costs_.back()->num_residuals();
+  }
+
+  // From `pose` for up to max_iterations; false (pose unchanged) when an evaluation fails or the
+  // solution is not finite.
+  bool solve(double pose[3], int max_iterations) const;
+
+  // For TinySolver: all terms' residuals and their Jacobian (column-major, rows x 3).
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 3 };
+  int NumResiduals() const { return rows_; }
+  bool operator()(const double* pose, double* residuals, double* jacobian) const;
+
+ private:
+  std::vector<std::unique_ptr<const ceres::CostFunction>> costs_;
+  int rows_ = 0;
+  mutable std::vector<double> rows_major_;  // one cost's Jacobian as Ceres writes it
 };
 
 }  // namespace echoloc

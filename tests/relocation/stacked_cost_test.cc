@@ -1,5 +1,6 @@
 // Many terms as one residual block (relocation/stacked_cost.h): the same cost, gradient,
-// Gauss-Newton model and solution as one block per term with the loss given to Ceres.
+// Gauss-Newton model and solution as one block per term with the loss given to Ceres; and
+// PoseProblem, which solves stacked blocks with TinySolver, reaches Ceres's solution.
 #include "relocation/stacked_cost.h"
 
 #include <gtest/gtest.h>
@@ -143,6 +144,13 @@ TEST(StackedCost, ReachesTheMinimumOfOneBlockPerTerm) {
         ASSERT_TRUE(summary.IsSolutionUsable()) << l.name;
       }
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(solved[1][k], solved[0][k], 1e-9) << l.name << " " << k;
+      // PoseProblem stops, as Ceres does by default, at a relative cost change of 1e-6: within
+      // a tenth of a millimetre (and of a milliradian) of the exact minimum, 2e-5 at worst here.
+      PoseProblem tiny;
+      tiny.add<PointToPointError, 2>(ts, l.loss.get());
+      double pose[3] = {start[0], start[1], start[2]};
+      ASSERT_TRUE(tiny.solve(pose, 100)) << l.name;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(pose[k], solved[0][k], 1e-4) << l.name << " " << k;
       // ... and near the truth (the large offsets are one term in four).
       EXPECT_NEAR(solved[1][0], truth.x, 0.1) << l.name;
       EXPECT_NEAR(solved[1][1], truth.y, 0.1) << l.name;
@@ -179,6 +187,49 @@ TEST(StackedCost, RefusesALossThatIsNotConcave) {
   const double* parameters[] = {pose};
   std::vector<double> r(cost.num_residuals());
   EXPECT_FALSE(cost.Evaluate(parameters, r.data(), nullptr));
+}
+
+TEST(PoseProblem, StacksItsBlocksColumnMajor) {
+  std::mt19937_64 rng(61);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const Pose2 truth{0.5, -1.0, 0.3};
+  const std::vector<PointToPointError> points = terms(truth, rng);
+  std::vector<alignment::PointToLineError> lines;
+  for (int k = 0; k < 5; ++k) lines.emplace_back(V(u(rng), u(rng)), V(0.6, 0.8), u(rng));
+  ceres::HuberLoss huber(0.05);
+  PoseProblem problem;
+  problem.add<PointToPointError, 2>(points, &huber);
+  problem.add<alignment::PointToLineError, 1>(lines, nullptr);
+  problem.add<alignment::PointToLineError, 1>({}, nullptr);  // no terms: no block
+  const StackedCost<PointToPointError, 2> a(points, &huber);
+  const StackedCost<alignment::PointToLineError, 1> b(lines, nullptr);
+  ASSERT_EQ(problem.NumResiduals(), a.num_residuals() + b.num_residuals());
+  const int n = problem.NumResiduals();
+  const double pose[3] = {0.4, -0.9, 0.25};
+  const double* parameters[] = {pose};
+  std::vector<double> r(n), j(3 * n), ra(a.num_residuals()), ja(3 * a.num_residuals()), rb(b.num_residuals()),
+      jb(3 * b.num_residuals());
+  ASSERT_TRUE(problem(pose, r.data(), j.data()));
+  double* jas[] = {ja.data()};
+  double* jbs[] = {jb.data()};
+  ASSERT_TRUE(a.Evaluate(parameters, ra.data(), jas));
+  ASSERT_TRUE(b.Evaluate(parameters, rb.data(), jbs));
+  const int na = a.num_residuals();
+  for (int i = 0; i < n; ++i) {
+    const bool first = i < na;
+    const int row = first ? i : i - na;
+    EXPECT_EQ(r[i], first ? ra[row] : rb[row]) << i;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(j[k * n + i], first ? ja[3 * row + k] : jb[3 * row + k]) << i << " " << k;
+  }
+}
+
+TEST(PoseProblem, LeavesThePoseOfNoTermsAlone) {
+  const PoseProblem empty;
+  double pose[3] = {1.0, 2.0, 3.0};
+  EXPECT_TRUE(empty.solve(pose, 20));
+  EXPECT_EQ(pose[0], 1.0);
+  EXPECT_EQ(pose[1], 2.0);
+  EXPECT_EQ(pose[2], 3.0);
 }
 
 }  // namespace
