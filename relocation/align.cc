@@ -44,6 +44,7 @@ void validate(const AlignConfig& c) {
   require(std::isfinite(c.loss_scale) && c.loss_scale >= 0.0, "loss_scale must be >= 0 (metres)");
   require(std::isfinite(c.deadline_ms) && c.deadline_ms >= 0.0,
           "deadline_ms must be >= 0 (0: no deadline)");
+  require(c.spare_features >= -1, "spare_features must be -1 (every pair) or >= 0");
 }
 
 namespace {
@@ -220,27 +221,39 @@ class Search {
     centre_ = box.center();
   }
 
-  // Steps 1-4 over every pair of local features up to max_pair_distance apart, the most
-  // spread (best-conditioned) pairs first, so that N rises early and wrong hypotheses leave
-  // matching after few misses. The order does not change which solutions survive (those with
-  // K >= the final N), only the deadline's cut and which of near-identical hypotheses is refined.
+  // Steps 1-4 over the pairs of local features up to max_pair_distance apart. Every pair
+  // (spare_features = -1), the most spread (best-conditioned) first, so that N rises early and
+  // wrong hypotheses leave matching after few misses: the order does not change which
+  // solutions survive (those with K >= the final N), only the deadline's cut and which of
+  // near-identical hypotheses is refined. Or (spare_features >= 0) Algorithm 1's pigeonhole
+  // bound: pairs among the first n - N + 2 + spares local features, as N rises.
   void run(std::chrono::steady_clock::time_point start) {
-    using Clock = std::chrono::steady_clock;
-    std::vector<std::pair<double, std::pair<int, int>>> pairs;
-    for (int i = 0; i < int(local_.size()); ++i) {
-      for (int j = i + 1; j < int(local_.size()); ++j) {
-        if (distance(local_[i], local_[j]) > config_.max_pair_distance) continue;
-        pairs.push_back({-(local_[i].centre() - local_[j].centre()).norm(), {i, j}});
-      }
+    const auto expired = [&] {
+      if (config_.deadline_ms > 0.0 &&
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() >
+              config_.deadline_ms)
+        result_.complete = false;
+      return !result_.complete;
+    };
+    const int n = int(local_.size());
+    const auto near = [&](int i, int j) { return distance(local_[i], local_[j]) <= config_.max_pair_distance; };
+    if (config_.spare_features >= 0) {
+      const auto bound = [&] { return std::min(n, n - solutions_.needed() + 2 + config_.spare_features); };
+      for (int i = 0; i + 1 < bound(); ++i)
+        for (int j = i + 1; j < bound(); ++j)
+          if (near(i, j)) {
+            if (expired()) return;
+            pair_features(i, j);
+          }
+      return;
     }
+    std::vector<std::pair<double, std::pair<int, int>>> pairs;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        if (near(i, j)) pairs.push_back({-(local_[i].centre() - local_[j].centre()).norm(), {i, j}});
     std::sort(pairs.begin(), pairs.end());
     for (const auto& [spread, ij] : pairs) {
-      if (config_.deadline_ms > 0.0 &&
-          std::chrono::duration<double, std::milli>(Clock::now() - start).count() >
-              config_.deadline_ms) {
-        result_.complete = false;
-        break;
-      }
+      if (expired()) return;
       pair_features(ij.first, ij.second);
     }
   }

@@ -4,12 +4,12 @@
 // The hypothesize-and-test search of thesis Algorithm 1 (Cheng, ch. 3; Lim & Leonard, PAMI
 // 2000), run over pairs of map features instead of pairs of sonar returns:
 //
-//   for each pair of local features (i, j):
+//   for each pair of local features (i, j):  // or of the first n - N + 2 + spares (spare_features)
 //     pair_features(i, j)           // step 1: global pairs (p, q) passing binary constraints
 //       generate_transforms(...)    //   0-2 rigid transforms per pairing
 //       feasible(...)               // step 2: the pairing itself must match at its transform
 //       Matcher::match(...)         // step 3: match all local features: K
-//       refine_least_squares(...)   // step 4: Ceres if K >= N, re-match; keep(): prune N, Delta
+//       refine_least_squares(...)   // step 4: least squares if K >= N, re-match; prune N, Delta
 //   cluster_and_rank(...)           // step 5: clusters within (x_e, y_e, theta_e), sorted
 //
 // Transform generation (a local pair i, j paired with a global pair p, q of compatible types):
@@ -104,6 +104,15 @@ struct AlignConfig {
   // Wall-clock budget of the call in milliseconds; the search stops between local pairs once
   // it is spent and the result is marked incomplete. 0 means no deadline. >= 0.
   double deadline_ms = 0.0;
+  // Which pairs of local features generate hypotheses. -1: every pair (exhaustive). >= 0:
+  // Algorithm 1's pigeonhole bound (lines 45-48) instead: a solution matches at least N of the
+  // n local features, so any n - N + 2 of them hold two of its own; pairs are taken among the
+  // first n - N + 2 + spare_features features (in the local map's order: a sonar local map's
+  // best-supported first), the bound shrinking as N rises. The spares stand in for matched
+  // pairs that generate nothing (too close, near-parallel planes, beyond max_pair_distance), so
+  // the search is no longer exhaustive: a hypothesis generator for a caller that verifies its
+  // poses another way (a segment's returns). >= -1.
+  int spare_features = -1;
 };
 
 // Throws ConfigError naming the first field outside its domain.

@@ -261,6 +261,33 @@ TEST(Align, CorridorSubMapsAreFoundInNinetyFivePercentOfTrials) {
   EXPECT_GE(successes, 95);
 }
 
+TEST(Align, ThePigeonholeBoundFindsTheSameCorridorPlacesFromFewerPairings) {
+  // spare_features = 2: pairs among the first n - N + 4 local features only. The local maps here
+  // are in random order (a sonar local map's comes best-supported first).
+  const FeatureMap global = corridor();
+  AlignConfig bounded;
+  bounded.spare_features = 2;
+  int found[2] = {0, 0};
+  long long pairings[2] = {0, 0};
+  const int trials = 40;
+  for (int seed = 0; seed < trials; ++seed) {
+    std::mt19937 rng(5000 + seed);
+    const Trial trial = cut_local_map(global, rng);
+    for (int k = 0; k < 2; ++k) {
+      const RelocationResult result = align(global, trial.local, k == 0 ? AlignConfig{} : bounded);
+      pairings[k] += result.stats.pairings;
+      found[k] += !result.solutions.empty() &&
+                  near_pose(result.solutions.front().pose, trial.truth, 0.10, 3.0 * kDeg);
+    }
+  }
+  std::cout << "every pair: " << found[0] << "/" << trials << ", " << pairings[0] / trials
+            << " pairings a trial; pigeonhole bound: " << found[1] << "/" << trials << ", "
+            << pairings[1] / trials << "\n";
+  EXPECT_GE(found[0], 37);
+  EXPECT_GE(found[1], found[0] - 1);
+  EXPECT_LT(5 * pairings[1], pairings[0]);
+}
+
 TEST(Align, SolutionsAreConsistentMatches) {
   const FeatureMap global = corridor();
   std::mt19937 rng(42);
@@ -410,6 +437,7 @@ TEST(Align, InvalidConfigsThrowConfigError) {
   bad([](AlignConfig& c) { c.max_solutions = 0; });
   bad([](AlignConfig& c) { c.loss_scale = -1.0; });
   bad([](AlignConfig& c) { c.deadline_ms = -5.0; });
+  bad([](AlignConfig& c) { c.spare_features = -2; });
   EXPECT_NO_THROW(align(map, map, AlignConfig{}));
 }
 
