@@ -7,13 +7,6 @@
 
 namespace echoloc::fusion {
 
-bool line_in_cone(const Line& l, const Ray& r, double cos_half) { return l.n.dot(r.u) >= cos_half; }
-
-bool point_in_cone(const Eigen::Vector2d& p, const Ray& r, double cos_half) {
-  const Eigen::Vector2d d = p - r.s;
-  return d.dot(r.u) >= cos_half * d.norm();
-}
-
 int common_tangents(const Ray& a, const Ray& b, Line out[2]) {
   const Eigen::Vector2d d = a.s - b.s;
   const double length = d.norm();

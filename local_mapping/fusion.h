@@ -38,8 +38,11 @@ inline double line_residual(const Line& l, const Ray& r) { return (l.c - l.n.dot
 inline double point_residual(const Eigen::Vector2d& p, const Ray& r, double radius = 0.0) {
   return (p - r.s).norm() - radius - r.range;
 }
-bool line_in_cone(const Line& l, const Ray& r, double cos_half);
-bool point_in_cone(const Eigen::Vector2d& p, const Ray& r, double cos_half);
+inline bool line_in_cone(const Line& l, const Ray& r, double cos_half) { return l.n.dot(r.u) >= cos_half; }
+inline bool point_in_cone(const Eigen::Vector2d& p, const Ray& r, double cos_half) {
+  const Eigen::Vector2d d = p - r.s;
+  return d.dot(r.u) >= cos_half * d.norm();
+}
 
 // Agreement: within the ray's tolerance and inside its cone.
 inline bool agrees(const Line& l, const Ray& r, double cos_half) {

@@ -118,8 +118,14 @@ class Builder {
   }
 
   void vote(const Hypothesis& h, const std::vector<int>& near) {
-    int votes = 0;
-    for (int k : near) votes += agrees(h, rays_[k], cos_half_);
+    // The model's test chosen once, not per ray: this loop is most of the local map's time.
+    const auto count = [&](const auto& agree) {
+      int n = 0;
+      for (int k : near) n += agree(rays_[k]);
+      return n;
+    };
+    const int votes = h.plane ? count([&](const Ray& r) { return fusion::agrees(h.line, r, cos_half_); })
+                              : count([&](const Ray& r) { return fusion::agrees(h.p, r, cos_half_, h.radius); });
     if (votes < config_.min_support) return;
     queue_.push({votes, int(hypotheses_.size())});
     hypotheses_.push_back(h);
