@@ -17,8 +17,6 @@
 // against the ranges (which win where they carry heading, e.g. the long lever arms of a
 // segment's vantage points). The cone term keeps every matched sensor within hearing of its
 // target.
-#include <ceres/ceres.h>
-
 #include <span>
 #include <vector>
 

@@ -80,9 +80,9 @@ class StackedCost final : public ceres::CostFunction {
 
 // The terms of a pose refinement, of one or more kinds (one StackedCost each), solved by
 // Levenberg-Marquardt on the 3 x 3 normal equations with Ceres's TinySolver
-// (ceres/tiny_solver.h): the same trust-region rule as Ceres's full solver, without its
-// per-solve preparation (programs, evaluators, linear solvers, summaries), which cost more
-// than a small problem's iterations.
+// (ceres/tiny_solver.h): the trust-region update of Ceres's own Levenberg-Marquardt, without
+// the full solver's per-solve preparation (programs, evaluators, linear solvers, summaries),
+// which cost more than a small problem's iterations.
 class PoseProblem {
  public:
   template <class Term, int kResiduals>
@@ -92,8 +92,9 @@ class PoseProblem {
     rows_ += costs_.back()->num_residuals();
   }
 
-  // From `pose` for up to max_iterations; false (pose unchanged) when an evaluation fails or the
-  // solution is not finite.
+  // From `pose` for up to max_iterations; false (pose unchanged) when the terms cannot be
+  // evaluated there or the solution is not finite. Not thread-safe (scratch space): one
+  // problem per solve.
   bool solve(double pose[3], int max_iterations) const;
 
   // For TinySolver: all terms' residuals and their Jacobian (column-major, rows x 3).
