@@ -140,7 +140,13 @@ void GlobalIndex::build_grid(double near, double min_cell) {
 
   // The cells each item occupies: those coming within `near` of it (for a plane, the cells
   // whose centre is within half a diagonal + near of the segment: a superset).
-  std::vector<std::pair<int, int>> entries;  // (cell, item)
+  struct Entry {
+    int cell, plane, item;
+    bool operator<(const Entry& o) const {
+      return cell != o.cell ? cell < o.cell : plane != o.plane ? plane < o.plane : item < o.item;
+    }
+  };
+  std::vector<Entry> entries;
   for (int i = 0; i < int(items_.size()); ++i) {
     const Item& it = items_[i];
     Eigen::Array2i lo, hi;
@@ -152,16 +158,21 @@ void GlobalIndex::build_grid(double near, double min_cell) {
       for (int ix = lo.x(); ix <= hi.x(); ++ix) {
         const Eigen::Vector2d centre = origin_ + cell_size_ * Eigen::Vector2d(ix + 0.5, iy + 0.5);
         if (it.plane() && distance(centre, it) > 0.7072 * cell_size_ + near) continue;
-        entries.emplace_back(iy * nx_ + ix, i);
+        entries.push_back({iy * nx_ + ix, it.plane() ? 1 : 0, i});
       }
     }
   }
   std::sort(entries.begin(), entries.end());
-  cell_start_.assign(std::size_t(nx_) * ny_ + 1, 0);
-  for (const auto& e : entries) ++cell_start_[e.first + 1];
+  const std::size_t cells = std::size_t(nx_) * ny_;
+  cell_start_.assign(cells + 1, 0);
+  for (const Entry& e : entries) ++cell_start_[e.cell + 1];
   for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
+  cell_planes_.assign(cell_start_.begin() + 1, cell_start_.end());  // no planes: the cell's end
   cell_items_.resize(entries.size());
-  for (std::size_t k = 0; k < entries.size(); ++k) cell_items_[k] = entries[k].second;
+  for (std::size_t k = entries.size(); k-- > 0;) {
+    cell_items_[k] = entries[k].item;
+    if (entries[k].plane) cell_planes_[entries[k].cell] = int(k);
+  }
 }
 
 bool GlobalIndex::cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo,
@@ -222,11 +233,17 @@ Matcher::Matcher(const GlobalIndex& global, const std::vector<Item>& local,
       seen_(global.items().size(), 0u),
       used_global_(global.items().size(), 0u),
       used_local_(local.size(), 0u) {
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int l = 0; l < int(local.size()); ++l) {
-      if (local[l].plane() == (pass == 1)) order_.push_back(l);
-    }
+  Eigen::AlignedBox2d box;
+  for (const Item& it : local) {
+    box.extend(it.a);
+    box.extend(it.b);
   }
+  const auto far = [&](int l) { return (local[l].centre() - box.center()).squaredNorm(); };
+  for (int l = 0; l < int(local.size()); ++l) order_.push_back(l);
+  std::stable_sort(order_.begin(), order_.end(), [&](int u, int v) {
+    if (local[u].plane() != local[v].plane()) return !local[u].plane();
+    return far(u) > far(v);
+  });
 }
 
 unsigned Matcher::next_stamp() {
@@ -243,7 +260,7 @@ void Matcher::candidates_of(int local, const Item& moved) {
   const auto& globals = global_.items();
   if (!moved.plane()) {  // one cell holds every global item within tolerance
     const double tol2 = tolerances_.position * tolerances_.position;
-    for (int g : global_.near(moved.a)) {
+    for (int g : global_.near_points(moved.a)) {
       const Item& global = globals[g];
       if (!compatible(moved, global, tolerances_)) continue;
       const double d2 = (moved.a - global.a).squaredNorm();
@@ -263,7 +280,7 @@ void Matcher::candidates_of(int local, const Item& moved) {
   const unsigned stamp = next_stamp();
   for (int iy = lo.y(); iy <= hi.y(); ++iy) {
     for (int ix = lo.x(); ix <= hi.x(); ++ix) {
-      for (int g : global_.cell(ix, iy)) {
+      for (int g : global_.cell_planes(ix, iy)) {
         if (seen_[g] == stamp) continue;
         seen_[g] = stamp;
         const double score = match_score(moved, globals[g], tolerances_);

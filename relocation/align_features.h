@@ -137,17 +137,16 @@ class GlobalIndex {
     return tables_[4 * int(p) + int(q)];
   }
 
-  // The cells meeting `box` as a range of [first, last] cell coordinates; `cell` lists items.
+  // The cells meeting `box` as a range of [first, last] cell coordinates; `cell` lists items,
+  // its points (corners, edges, cylinders) before its planes, each in item order.
   bool cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo, Eigen::Array2i& hi) const;
-  std::span<const int> cell(int ix, int iy) const {
-    const int k = iy * nx_ + ix;
-    return {cell_items_.data() + cell_start_[k], std::size_t(cell_start_[k + 1] - cell_start_[k])};
-  }
-  // All items within `near` of p (a superset): the items of p's cell.
-  std::span<const int> near(const Eigen::Vector2d& p) const {
+  std::span<const int> cell(int ix, int iy) const { return items(iy * nx_ + ix, cell_start_, cell_start_, 1); }
+  std::span<const int> cell_planes(int ix, int iy) const { return items(iy * nx_ + ix, cell_planes_, cell_start_, 1); }
+  // All points within `near` of p (a superset): the points of p's cell.
+  std::span<const int> near_points(const Eigen::Vector2d& p) const {
     const Eigen::Array2d f = (p - origin_).array() / cell_size_;
     if (!(f.x() >= 0.0 && f.y() >= 0.0 && f.x() < nx_ && f.y() < ny_)) return {};
-    return cell(int(f.x()), int(f.y()));
+    return items(int(f.y()) * nx_ + int(f.x()), cell_start_, cell_planes_, 0);
   }
 
  private:
@@ -160,6 +159,11 @@ class GlobalIndex {
   double cell_size_ = 1.0;
   int nx_ = 1, ny_ = 1;
   std::vector<int> cell_start_, cell_items_;
+  std::vector<int> cell_planes_;  // where cell k's planes start: its points end there
+  // Cell k's items from first[k] to last[k + end_offset].
+  std::span<const int> items(int k, const std::vector<int>& first, const std::vector<int>& last, int end_offset) const {
+    return {cell_items_.data() + first[k], std::size_t(last[k + end_offset] - first[k])};
+  }
   std::array<std::vector<GlobalPair>, 16> tables_;
 };
 
@@ -180,7 +184,9 @@ class Matcher {
   const GlobalIndex& global_;
   const std::vector<Item>& local_;
   const Tolerances tolerances_;
-  std::vector<int> order_;  // points (one grid cell each) before planes (a box of cells)
+  // Points (one grid cell each) before planes (a box of cells), each farthest from the local
+  // map's centre first: a hypothesis a little off misses there first, and matching stops.
+  std::vector<int> order_;
   struct Candidate {
     double score;
     int local, global;
