@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/pose2.h"
+#include "relocation/pose_at.h"
 
 namespace echoloc::alignment {
 
@@ -18,12 +19,15 @@ struct PointToPointError {
   PointToPointError(const Eigen::Vector2d& p, const Eigen::Vector2d& q) : p(p), q(q) {}
 
   template <typename T>
-  bool operator()(const T* pose, T* r) const {
-    using std::cos, std::sin;
-    const T c = cos(pose[2]), s = sin(pose[2]);
-    r[0] = c * p.x() - s * p.y() + pose[0] - q.x();
-    r[1] = s * p.x() + c * p.y() + pose[1] - q.y();
+  bool operator()(const PoseAt<T>& pose, T* r) const {
+    pose.apply(p, r);
+    r[0] -= q.x();
+    r[1] -= q.y();
     return true;
+  }
+  template <typename T>
+  bool operator()(const T* pose, T* r) const {
+    return (*this)(PoseAt<T>(pose), r);
   }
 
   Eigen::Vector2d p, q;
@@ -38,13 +42,15 @@ struct PointToLineError {
       : e(e), n(n), c(c) {}
 
   template <typename T>
-  bool operator()(const T* pose, T* r) const {
-    using std::cos, std::sin;
-    const T cs = cos(pose[2]), sn = sin(pose[2]);
-    const T x = cs * e.x() - sn * e.y() + pose[0];
-    const T y = sn * e.x() + cs * e.y() + pose[1];
-    r[0] = n.x() * x + n.y() * y - c;
+  bool operator()(const PoseAt<T>& pose, T* r) const {
+    T x[2];
+    pose.apply(e, x);
+    r[0] = n.x() * x[0] + n.y() * x[1] - c;
     return true;
+  }
+  template <typename T>
+  bool operator()(const T* pose, T* r) const {
+    return (*this)(PoseAt<T>(pose), r);
   }
 
   Eigen::Vector2d e, n;

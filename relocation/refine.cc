@@ -23,24 +23,11 @@ ResidualTarget residual_target(const Target& t, const Eigen::Vector2d& p) {
   return r;
 }
 
-namespace {
-
-// Sensor position p = P + R(theta) s for pose = (x, y, theta).
 template <class T>
-void sensor_position(const T* pose, const Eigen::Vector2d& s, T* p) {
-  using std::cos, std::sin;
-  const T c = cos(pose[2]), sn = sin(pose[2]);
-  p[0] = pose[0] + c * s.x() - sn * s.y();
-  p[1] = pose[1] + sn * s.x() + c * s.y();
-}
-
-}  // namespace
-
-template <class T>
-bool RangeCost::operator()(const T* pose, T* residual) const {
+bool RangeCost::operator()(const PoseAt<T>& pose, T* residual) const {
   using std::sqrt;
   T p[2];
-  sensor_position(pose, e_.s, p);
+  pose.apply(e_.s, p);  // the sensor
   T predicted;
   if (t_.plane) {
     predicted = t_.n.x() * p[0] + t_.n.y() * p[1] - t_.c;
@@ -56,13 +43,12 @@ BearingCost::BearingCost(const Echo& e, const ResidualTarget& t, double beta, do
     : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(bearing_sigma), cone_sigma_(cone_sigma) {}
 
 template <class T>
-bool BearingCost::operator()(const T* pose, T* residual) const {
-  using std::atan2, std::cos, std::sin;
+bool BearingCost::operator()(const PoseAt<T>& pose, T* residual) const {
+  using std::atan2;
   T p[2];
-  sensor_position(pose, e_.s, p);
+  pose.apply(e_.s, p);  // the sensor
   const T theta_t = t_.plane ? T(std::atan2(-t_.n.y(), -t_.n.x())) : atan2(t_.q.y() - p[1], t_.q.x() - p[0]);
-  const T d = pose[2] + e_.heading - theta_t;
-  const T off = atan2(sin(d), cos(d));  // wrapped to (-pi, pi]
+  const T off = wrapped(pose.theta + e_.heading - theta_t);
   const T excess = (off < T(0) ? -off : off) - half_;
   residual[0] = off / bearing_sigma_;
   residual[1] = excess > T(0) ? excess / cone_sigma_ : T(0);
@@ -108,8 +94,8 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
 
 namespace echoloc {
 // For plain evaluation and the stacked costs of other translation units (tests).
-template bool RangeCost::operator()<double>(const double*, double*) const;
-template bool BearingCost::operator()<double>(const double*, double*) const;
-template bool RangeCost::operator()<ceres::Jet<double, 3>>(const ceres::Jet<double, 3>*, ceres::Jet<double, 3>*) const;
-template bool BearingCost::operator()<ceres::Jet<double, 3>>(const ceres::Jet<double, 3>*, ceres::Jet<double, 3>*) const;
+template bool RangeCost::operator()<double>(const PoseAt<double>&, double*) const;
+template bool BearingCost::operator()<double>(const PoseAt<double>&, double*) const;
+template bool RangeCost::operator()<ceres::Jet<double, 3>>(const PoseAt<ceres::Jet<double, 3>>&, ceres::Jet<double, 3>*) const;
+template bool BearingCost::operator()<ceres::Jet<double, 3>>(const PoseAt<ceres::Jet<double, 3>>&, ceres::Jet<double, 3>*) const;
 }  // namespace echoloc

@@ -23,6 +23,7 @@
 #include "geometry/scene.h"
 #include "relocation/config.h"
 #include "relocation/hypothesis.h"
+#include "relocation/pose_at.h"
 #include "relocation/solution.h"
 
 namespace echoloc {
@@ -43,7 +44,11 @@ ResidualTarget residual_target(const Target& t, const Eigen::Vector2d& p);
 struct RangeCost {
   RangeCost(const Echo& e, const ResidualTarget& t, double sigma) : e_(e), t_(t), sigma_(sigma) {}
   template <class T>
-  bool operator()(const T* pose, T* residual) const;
+  bool operator()(const PoseAt<T>& pose, T* residual) const;
+  template <class T>
+  bool operator()(const T* pose, T* residual) const {
+    return (*this)(PoseAt<T>(pose), residual);
+  }
 
  private:
   Echo e_;
@@ -54,7 +59,11 @@ struct RangeCost {
 struct BearingCost {
   BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma);
   template <class T>
-  bool operator()(const T* pose, T* residual) const;
+  bool operator()(const PoseAt<T>& pose, T* residual) const;
+  template <class T>
+  bool operator()(const T* pose, T* residual) const {
+    return (*this)(PoseAt<T>(pose), residual);
+  }
 
  private:
   Echo e_;

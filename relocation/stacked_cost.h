@@ -23,10 +23,13 @@
 #include <utility>
 #include <vector>
 
+#include "relocation/pose_at.h"
+
 namespace echoloc {
 
-// Term: a functor  template <class T> bool operator()(const T* pose, T* r) const  of
-// kResiduals residuals r at pose = (x, y, theta). `loss` (nullptr: none) is not owned, must
+// Term: a functor  template <class T> bool operator()(const PoseAt<T>& pose, T* r) const  of
+// kResiduals residuals r at pose = (x, y, theta) (relocation/pose_at.h: its rotation evaluated
+// once for all terms). `loss` (nullptr: none) is not owned, must
 // outlive the cost function and be concave (rho'' <= 0; Evaluate fails otherwise). With a loss
 // each term has kResiduals + 1 residuals (the last is the cost's remainder).
 template <class Term, int kResiduals>
@@ -42,7 +45,9 @@ class StackedCost final : public ceres::CostFunction {
     const double* x = parameters[0];
     double* jacobian = jacobians != nullptr ? jacobians[0] : nullptr;
     using Jet = ceres::Jet<double, 3>;
-    const Jet pose[3] = {Jet(x[0], 0), Jet(x[1], 1), Jet(x[2], 2)};
+    const Jet jets[3] = {Jet(x[0], 0), Jet(x[1], 1), Jet(x[2], 2)};
+    const PoseAt<Jet> pose(jets);  // the rotation once for all terms
+    const PoseAt<double> value(x);
     for (std::size_t t = 0; t < terms_.size(); ++t) {
       double* r = residuals + rows_ * t;
       double* j = jacobian != nullptr ? jacobian + 3 * rows_ * t : nullptr;  // row-major, rows_ x 3
@@ -53,7 +58,7 @@ class StackedCost final : public ceres::CostFunction {
           r[i] = rj[i].a;
           for (int k = 0; k < 3; ++k) j[3 * i + k] = rj[i].v[k];
         }
-      } else if (!terms_[t](x, r)) {
+      } else if (!terms_[t](value, r)) {
         return false;
       }
       if (loss_ == nullptr) continue;
