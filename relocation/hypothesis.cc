@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "geometry/distances.h"
 
@@ -113,16 +115,68 @@ std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range
   return echoes;
 }
 
-bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
-                        const RelocationConfig& config) {
+namespace {
+
+// The nearest and farthest points, from w, of the arc of radius r about the origin whose
+// directions lie within `half` of the unit vector u: the arc's ends, and the whole circle's
+// nearest and farthest points where they lie on the arc. lo and hi are lowered and raised.
+void arc_distances(const Eigen::Vector2d& w, double r, const Eigen::Vector2d& u, double half, double& lo, double& hi) {
+  const double c = std::cos(half), s = std::sin(half);
+  for (const Eigen::Vector2d& end : {Eigen::Vector2d(c * u.x() - s * u.y(), s * u.x() + c * u.y()),
+                                     Eigen::Vector2d(c * u.x() + s * u.y(), -s * u.x() + c * u.y())}) {
+    const double d = (w - r * end).norm();
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  const double n = w.norm();
+  if (w.dot(u) >= n * c) lo = std::min(lo, std::abs(n - r));
+  if (-w.dot(u) >= n * c) hi = std::max(hi, n + r);
+}
+
+}  // namespace
+
+EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& config)
+    : e1(e1), e2(e2), spacing((e1.s - e2.s).norm()) {
+  // Directions phi1 all round (the heading is free); phi2 within beta of phi1 + (a2 - a1),
+  // the union over the headings at which both cones hold their targets.
+  constexpr int kSamples = 360;
+  const double step = 2.0 * std::numbers::pi / kSamples;
+  const Eigen::Vector2d c = e1.s - e2.s;
+  const Eigen::Vector2d turn(e2.u.dot(e1.u), e1.u.x() * e2.u.y() - e1.u.y() * e2.u.x());  // a2 - a1
+  point_lo = std::numeric_limits<double>::infinity();
+  point_hi = 0.0;
+  for (int k = 0; k < kSamples; ++k) {
+    const Eigen::Vector2d v1(std::cos(k * step), std::sin(k * step));
+    const Eigen::Vector2d axis2(turn.x() * v1.x() - turn.y() * v1.y(), turn.y() * v1.x() + turn.x() * v1.y());
+    arc_distances(c + e1.range * v1, e2.range, axis2, config.beta, point_lo, point_hi);
+  }
+  // Between samples the distance moves at most (R1 + R2) per radian of phi1 (w turns at R1,
+  // the arc at R2); each range may be off by r_e; and a micrometre for rounding.
+  const double slack = (e1.range + e2.range) * 0.5 * step + 2.0 * config.range_tolerance + 1e-6;
+  point_lo = std::max(0.0, point_lo - slack);
+  point_hi += slack;
+}
+
+bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config) {
+  const Echo &e1 = pair.e1, &e2 = pair.e2;
   // Binary angle constraint: both planes imply a robot heading, theta_t - theta_s, within
   // beta/2 each; they must agree within beta.
   if (f1.is_plane() && f2.is_plane() &&
       std::abs(wrap_angle((f1.alpha - e1.heading) - (f2.alpha - e2.heading))) > config.beta)
     return false;
+  // Binary distance constraint: two points' distance within what the cones allow (a cylinder
+  // is heard at its surface, up to its radius nearer than its centre).
+  if (!f1.is_plane() && !f2.is_plane()) {
+    const double d = (f1.p - f2.p).norm(), radii = f1.radius + f2.radius;
+    if (d + radii < pair.point_lo || d - radii > pair.point_hi) return false;
+  }
   // Visibility regions: the loci of the two sensors must come within the sensors' spacing.
-  const double spacing = (e1.s - e2.s).norm();
-  return locus_distance(locus(e1, f1), locus(e2, f2)) <= spacing + 2.0 * config.range_tolerance;
+  return locus_distance(locus(e1, f1), locus(e2, f2)) <= pair.spacing + 2.0 * config.range_tolerance;
+}
+
+bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
+                        const RelocationConfig& config) {
+  return binary_constraints(EchoPair(e1, e2, config), f1, f2, config);
 }
 
 // A plane face seen along its normal n from u along it (u in [0, L] from p towards q) at range

@@ -57,12 +57,32 @@ struct Echo {
 
 std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range);
 
+// Two returns of one frame, prepared once for the binary constraints of all their pairings.
+struct EchoPair {
+  EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& config);
+  const Echo& e1;
+  const Echo& e2;
+  double spacing;  // |s1 - s2|
+  // How far apart two points (corners, edges, cylinder surfaces) can be if e1 heard one and
+  // e2 the other at a pose step 2 accepts: in the robot frame each lies within r_e of its
+  // range R_i from its sensor s_i, in a direction phi_i whose offsets from the sensor axes
+  // differ by at most beta (Eq. 3.2 at one heading, as step 2 tests it):
+  //   |p1 - p2| = |s1 + rho1 v(phi1) - s2 - rho2 v(phi2)|,  |rho_i - R_i| <= r_e.
+  // An interval that contains every such distance (sampled in phi1, the nearest and farthest
+  // phi2 in closed form, widened by the sampling's Lipschitz bound).
+  double point_lo, point_hi;
+};
+
 // The binary constraints for the pairings e1:f1, e2:f2 (section 3.2, step 1):
 //  - binary angle constraint (plane-plane): the headings each plane implies, theta_t - theta_s,
 //    agree within beta;
 //  - visibility regions: sensor 1 lies on the locus at range R1 in front of f1 (an offset copy
 //    of a plane segment, a circle around a point), sensor 2 likewise; the loci must come within
-//    |s1 - s2| (+ r_e slack) of each other, since the sensors are rigidly mounted.
+//    |s1 - s2| (+ r_e slack) of each other, since the sensors are rigidly mounted;
+//  - binary distance constraint (point-point): the targets' distance lies in the interval
+//    EchoPair::point_lo .. point_hi (widened by the cylinders' radii). Exact with respect to
+//    step 2: a pairing it rejects has no feasible trial pose.
+bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config);
 bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                         const RelocationConfig& config);
 

@@ -348,8 +348,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   std::atomic<bool> late{false};
   // Steps 1-2 for the returns e1, e2 and the faces [p0, p1): each trial pose feasible for its
   // pairings goes to step3(robot, h, matches), in search order.
-  const auto pair_faces = [&](const Echo& e1, const Echo& e2, int p0, int p1, SearchStats& stats,
-                              long long& since_clock, const auto& step3) {
+  const auto pair_faces = [&](const EchoPair& pair, int p0, int p1, SearchStats& stats, long long& since_clock,
+                              const auto& step3) {
+    const Echo &e1 = pair.e1, &e2 = pair.e2;
     const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
     // Unary constraint: a face blocked nearer than the range minus r_e cannot have made it.
     const double r1 = e1.range - config_.range_tolerance, r2 = e2.range - config_.range_tolerance;
@@ -359,7 +360,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
       for (const auto& [distance, q] : near) {
         if (distance > reach) break;
         ++stats.pairings;
-        if (r2 > clearance_[q] || !binary_constraints(e1, faces_[p], e2, faces_[q], config_)) continue;
+        if (r2 > clearance_[q] || !binary_constraints(pair, faces_[p], faces_[q], config_)) continue;
         ++stats.constraint_passed;
         TrialPose trials[2];
         const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
@@ -395,11 +396,12 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   std::vector<Block> blocks;
   long long since_clock = 0;  // neighbours visited since the clock was last read
   const auto search_pair = [&](const Echo& e1, const Echo& e2) {
+    const EchoPair pair(e1, e2, config_);
     // Until a solution sets N, N rises while a pair is searched, and blocks searched at once
     // would all match against the N the pair started with: the first pairs of a corridor scan
     // at N = 6 cost 1.5x the one-thread search's CPU.
     if (threads == 1 || solutions.empty()) {
-      pair_faces(e1, e2, 0, faces, result.stats, since_clock, [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
+      pair_faces(pair, 0, faces, result.stats, since_clock, [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
         search.match_and_refine(robot, h, std::move(m));
       });
       return;
@@ -411,7 +413,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
       const auto share = [&](std::size_t k) { return static_cast<int>(static_cast<long long>(faces) * k / blocks.size()); };
       Block& block = blocks[b];
       long long clock = 4096;  // every block reads the clock once at least
-      pair_faces(e1, e2, share(b), share(b + 1), block.stats, clock, [&](const Pose2& robot, HeadingInterval h, std::vector<Match> m) {
+      pair_faces(pair, share(b), share(b + 1), block.stats, clock, [&](const Pose2& robot, HeadingInterval h, std::vector<Match> m) {
         // Step 3: matching of additional range values.
         if (search.matcher.match_remaining(robot, echoes, h, m, needed)) block.found.push_back({robot, h, std::move(m)});
       });

@@ -13,6 +13,7 @@
 #include "data/rings.h"
 #include "geometry/scene.h"
 #include "geometry/sonar_model.h"
+#include "relocation/matching.h"
 
 namespace echoloc {
 namespace {
@@ -295,6 +296,77 @@ TEST(BinaryConstraints, VisibilityRegionsRejectTargetsTooFarApart) {
       EXPECT_FALSE(binary_constraints(p.echoes[1], far, p.echoes[0], p.fi, config));
     }
   }
+}
+
+// The binary distance constraint of point pairs is exact with respect to step 2: every
+// pairing of two points that Matcher::feasible accepts at some pose passes it, and it rejects
+// most of the rest. Targets are placed where step 2 accepts them (ranges within r_e, bearing
+// offsets from the axes differing by at most beta, any heading), then moved along their line.
+TEST(BinaryConstraints, PointDistanceConstraintKeepsEveryPairingStepTwoAccepts) {
+  const RelocationConfig config;
+  const std::vector<Pose2> ring = ring_b21();
+  std::mt19937_64 rng(47);
+  std::uniform_int_distribution<int> sensor(0, static_cast<int>(ring.size()) - 1);
+  std::uniform_real_distribution<double> range(0.3, 8.0), turn(-kPi, kPi), within(-1.0, 1.0), radius(0.05, 0.4);
+  int feasible = 0, rejected = 0, far_tried = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int i = sensor(rng), j = sensor(rng);
+    if (i == j) continue;
+    const bool cylinders = trial % 4 == 0;
+    const double ri = cylinders ? radius(rng) : 0.0, rj = cylinders ? radius(rng) : 0.0;
+    const double o1 = turn(rng), o2 = o1 + within(rng) * config.beta;  // offsets from the axes
+    const std::vector<Observation> obs{{ring[i], range(rng), 0, i, 0}, {ring[j], range(rng), 0, j, 0}};
+    const auto e = make_echoes(obs, 0, 10);
+    const EchoPair pair(e[0], e[1], config);
+    // The robot at the origin, heading 0: targets in the robot frame.
+    const auto place = [&](const Echo& echo, double off, double r) {
+      return V(echo.s + (echo.range + r + within(rng) * 0.99 * config.range_tolerance) * unit(echo.heading + off));
+    };
+    const V p1 = place(e[0], o1, ri), p2 = place(e[1], o2, rj);
+    const auto target = [](const V& p, double r) { return r > 0.0 ? Target::cylinder(p, r) : Target::corner(p); };
+    const Scene scene({target(p1, ri), target(p2, rj)});
+    const std::vector<Face> faces = make_faces(scene);
+    const Matcher matcher(scene, config);
+    HeadingInterval h;
+    std::vector<Match> matches;
+    if (matcher.feasible(PlacedPose(Pose2{0, 0, 0}), e[0], 0, e[1], 1, h, matches)) {
+      ++feasible;
+      ASSERT_TRUE(binary_constraints(pair, faces[0], faces[1], config))
+          << "sensors " << i << ", " << j << " offsets " << o1 << ", " << o2;
+    }
+    // The second target moved along the line between them, past the interval's ends.
+    for (double beyond : {pair.point_hi + rj + ri + 0.05, std::max(0.0, pair.point_lo - ri - rj - 0.05)}) {
+      if (beyond >= pair.point_lo - ri - rj && beyond <= pair.point_hi + ri + rj) continue;
+      Face moved = faces[1];
+      moved.p = p1 + beyond * (p2 - p1).normalized();
+      ++far_tried;
+      rejected += !binary_constraints(pair, faces[0], moved, config);
+    }
+  }
+  EXPECT_GT(feasible, 1500);
+  EXPECT_EQ(rejected, far_tried);
+  EXPECT_GT(far_tried, 4000);
+}
+
+// How much the constraint prunes: two sensors looking opposite ways, 4 m returns each. The
+// loci alone allow any distance up to 8.5 m; the cones only 6.4 - 8.7 m (the distance is about
+// R1 + R2 when the targets lie along the axes, 2 x 4 cos 25 deg when they lie beta apart).
+TEST(BinaryConstraints, OppositeSensorsHearPointsFarApart) {
+  const RelocationConfig config;
+  const std::vector<Pose2> ring = ring_b21();
+  const int half = static_cast<int>(ring.size()) / 2;
+  const std::vector<Observation> obs{{ring[0], 4.0, 0, 0, 0}, {ring[half], 4.0, 0, half, 0}};
+  const auto e = make_echoes(obs, 0, 10);
+  ASSERT_NEAR(std::abs(wrap_angle(e[0].heading - e[1].heading)), kPi, 1e-9);
+  const EchoPair pair(e[0], e[1], config);
+  EXPECT_GT(pair.point_lo, 6.0);
+  EXPECT_LT(pair.point_hi, 9.0);
+  const auto at = [](double d) {
+    const Scene scene({Target::corner(V(0, 0)), Target::corner(V(d, 0))});
+    return make_faces(scene);
+  };
+  EXPECT_FALSE(binary_constraints(pair, at(3.0)[0], at(3.0)[1], config));
+  EXPECT_TRUE(binary_constraints(pair, at(8.0)[0], at(8.0)[1], config));
 }
 
 TEST(BinaryConstraints, DistanceSlackIsTheSensorSpacingPlusTwiceRangeTolerance) {
