@@ -10,6 +10,7 @@
 //   build/bin/echoloc_bench --benchmark_filter=Segment
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -17,6 +18,7 @@
 #include "data/observations.h"
 #include "data/rings.h"
 #include "data/trajectory.h"
+#include "local_mapping/local_map.h"
 #include "maps/environments.h"
 #include "pipeline/segment_relocation.h"
 #include "support/scenes.h"
@@ -60,6 +62,27 @@ void segments(benchmark::State& state, const Drive& drive) {
   state.counters["features"] = static_cast<double>(drive.map.features.size());
 }
 
+// The first stage alone (local_mapping/: fusing a window's returns into features), whose vote
+// grows fastest with the window: the same 8 segments.
+void local_maps(benchmark::State& state, const Drive& drive) {
+  const int window = static_cast<int>(state.range(0)), frames = static_cast<int>(drive.log.frames.size());
+  LocalMapConfig config;
+  config.max_range = std::min(config.max_range, drive.log.max_range);
+  std::vector<std::vector<Observation>> segs;
+  double features = 0;
+  for (int k = 0; k < 8; ++k) {
+    const int last = window - 1 + k * (frames - window) / 7;
+    segs.push_back(observations(drive.log, last - window + 1, last));
+    features += build_local_map(segs.back(), config).features.size() / 8.0;
+  }
+  bench::time_each(state, segs, [&](const auto& obs) { return build_local_map(obs, config); });
+  state.counters["window"] = window;
+  state.counters["local_features"] = features;
+}
+
+void BM_LocalMap_Building5(benchmark::State& state) { local_maps(state, shipped("building5")); }
+void BM_LocalMap_InfiniteCorridor(benchmark::State& state) { local_maps(state, shipped("infinite_corridor")); }
+
 void BM_Segment_Building1(benchmark::State& state) { segments(state, shipped("building1")); }
 void BM_Segment_Building5(benchmark::State& state) { segments(state, shipped("building5")); }
 void BM_Segment_InfiniteCorridor(benchmark::State& state) { segments(state, shipped("infinite_corridor")); }
@@ -71,6 +94,8 @@ BENCHMARK(BM_Segment_Building5) ECHOLOC_WINDOWS;
 BENCHMARK(BM_Segment_InfiniteCorridor) ECHOLOC_WINDOWS;
 BENCHMARK(BM_Segment_Corridor240m) ECHOLOC_WINDOWS;
 #undef ECHOLOC_WINDOWS
+BENCHMARK(BM_LocalMap_Building5)->Arg(10)->Arg(40)->Unit(benchmark::kMillisecond)->Iterations(24);
+BENCHMARK(BM_LocalMap_InfiniteCorridor)->Arg(10)->Arg(40)->Unit(benchmark::kMillisecond)->Iterations(24);
 
 }  // namespace
 }  // namespace echoloc
