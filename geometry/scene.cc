@@ -63,12 +63,22 @@ struct Scene::Index {
   // Visits the cells of `box` (clipped to the grid) for which `keep(cell box)` holds.
   template <class Keep, class Visit>
   void for_cells(const Eigen::AlignedBox2d& box, Keep keep, Visit visit) const {
+    visit_cells(box, [](int) { return true; }, keep, visit);
+  }
+  // As for_cells, over the cells that hold a target only (once built): most of a query's box
+  // is empty, and an empty cell is skipped before `keep` is asked.
+  template <class Keep, class Visit>
+  void for_full_cells(const Eigen::AlignedBox2d& box, Keep keep, Visit visit) const {
+    visit_cells(box, [&](int c) { return start[c] != start[c + 1]; }, keep, visit);
+  }
+  template <class Full, class Keep, class Visit>
+  void visit_cells(const Eigen::AlignedBox2d& box, Full full, Keep keep, Visit visit) const {
     if (!box.intersects(bounds)) return;
     const int i0 = ix(box.min().x()), i1 = ix(box.max().x());
     const int j0 = iy(box.min().y()), j1 = iy(box.max().y());
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i)
-        if (keep(cell_box(i, j))) visit(j * nx + i);
+        if (const int c = j * nx + i; full(c) && keep(cell_box(i, j))) visit(c);
   }
 
   void build() {
@@ -163,7 +173,7 @@ bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int
   bool hit = false;
   int tested[64];
   int ntested = 0;
-  ix.for_cells(
+  ix.for_full_cells(
       box, [&](const Eigen::AlignedBox2d& b) { return !hit && segment_touches_box(from, end, b); },
       [&](int c) {
         for (int i = ix.start[c]; i < ix.start[c + 1] && !hit; ++i) {
@@ -202,8 +212,8 @@ template <class Keep>
 void Scene::query_cells(const Eigen::AlignedBox2d& box, Keep keep, std::vector<int>& out) const {
   const Index& ix = *index_;
   const std::size_t first = out.size();
-  ix.for_cells(box, keep,
-               [&](int c) { out.insert(out.end(), ix.items.begin() + ix.start[c], ix.items.begin() + ix.start[c + 1]); });
+  ix.for_full_cells(box, keep,
+                    [&](int c) { out.insert(out.end(), ix.items.begin() + ix.start[c], ix.items.begin() + ix.start[c + 1]); });
   std::sort(out.begin() + first, out.end());
   out.erase(std::unique(out.begin() + first, out.end()), out.end());
 }
