@@ -133,6 +133,26 @@ void arc_distances(const Eigen::Vector2d& w, double r, const Eigen::Vector2d& u,
   if (-w.dot(u) >= n * c) hi = std::max(hi, n + r);
 }
 
+// The interval of h (EchoPair::wall_lo, wall_hi) for a point heard by `point` and a wall by
+// `wall`.
+void in_front_of_wall(const Echo& point, const Echo& wall, const RelocationConfig& config, double& lo, double& hi) {
+  // cos(psi - phi) over psi - phi within beta of a_wall - a_point.
+  const double delta = std::abs(wrap_angle(wall.heading - point.heading)), beta = config.beta;
+  const double c0 = std::cos(delta - beta), c1 = std::cos(delta + beta);
+  const double cos_hi = delta <= beta ? 1.0 : std::max(c0, c1);
+  const double cos_lo = delta >= std::numbers::pi - beta ? -1.0 : std::min(c0, c1);
+  const double re = config.range_tolerance, spacing = (wall.s - point.s).norm();
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  for (double rho : {point.range - re, point.range + re})
+    for (double c : {cos_lo, cos_hi}) {
+      lo = std::min(lo, -rho * c);
+      hi = std::max(hi, -rho * c);
+    }
+  lo += wall.range - re - spacing - 1e-6;
+  hi += wall.range + re + spacing + 1e-6;
+}
+
 }  // namespace
 
 EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& config)
@@ -155,6 +175,8 @@ EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& confi
   const double slack = (e1.range + e2.range) * 0.5 * step + 2.0 * config.range_tolerance + 1e-6;
   point_lo = std::max(0.0, point_lo - slack);
   point_hi += slack;
+  in_front_of_wall(e1, e2, config, wall_lo[0], wall_hi[0]);
+  in_front_of_wall(e2, e1, config, wall_lo[1], wall_hi[1]);
 }
 
 bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config) {
@@ -169,6 +191,12 @@ bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, co
   if (!f1.is_plane() && !f2.is_plane()) {
     const double d = (f1.p - f2.p).norm(), radii = f1.radius + f2.radius;
     if (d + radii < pair.point_lo || d - radii > pair.point_hi) return false;
+  } else if (f1.is_plane() != f2.is_plane()) {  // a point's distance in front of a wall
+    const int k = f2.is_plane() ? 0 : 1;
+    const Face& point = k == 0 ? f1 : f2;
+    const Face& wall = k == 0 ? f2 : f1;
+    const double h = wall.n.dot(point.p) - wall.c;
+    if (h + point.radius < pair.wall_lo[k] || h - point.radius > pair.wall_hi[k]) return false;
   }
   // Visibility regions: the loci of the two sensors must come within the sensors' spacing.
   return locus_distance(locus(e1, f1), locus(e2, f2)) <= pair.spacing + 2.0 * config.range_tolerance;

@@ -71,6 +71,12 @@ struct EchoPair {
   // An interval that contains every such distance (sampled in phi1, the nearest and farthest
   // phi2 in closed form, widened by the sampling's Lipschitz bound).
   double point_lo, point_hi;
+  // How far a point heard by one lies in front of the wall heard by the other (its distance
+  // from the wall's line, positive on the side the wall faces), at such a pose: with the wall
+  // seen along psi and the point along phi, psi - phi is fixed within beta of a_wall - a_point,
+  //   h = rho_wall + m(psi) . (s_wall - s_point) - rho_point cos(psi - phi),
+  // in closed form. [0]: e1 heard the point, e2 the wall; [1]: the other way round.
+  double wall_lo[2], wall_hi[2];
 };
 
 // The binary constraints for the pairings e1:f1, e2:f2 (section 3.2, step 1):
@@ -79,9 +85,9 @@ struct EchoPair {
 //  - visibility regions: sensor 1 lies on the locus at range R1 in front of f1 (an offset copy
 //    of a plane segment, a circle around a point), sensor 2 likewise; the loci must come within
 //    |s1 - s2| (+ r_e slack) of each other, since the sensors are rigidly mounted;
-//  - binary distance constraint (point-point): the targets' distance lies in the interval
-//    EchoPair::point_lo .. point_hi (widened by the cylinders' radii). Exact with respect to
-//    step 2: a pairing it rejects has no feasible trial pose.
+//  - binary distance constraints: two points' distance lies in EchoPair::point_lo .. point_hi,
+//    a point's distance in front of a wall in wall_lo .. wall_hi (both widened by cylinders'
+//    radii). Exact with respect to step 2: a pairing they reject has no feasible trial pose.
 bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config);
 bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                         const RelocationConfig& config);

@@ -348,6 +348,56 @@ TEST(BinaryConstraints, PointDistanceConstraintKeepsEveryPairingStepTwoAccepts) 
   EXPECT_GT(far_tried, 4000);
 }
 
+// The same for a point and a wall: every pairing step 2 accepts passes, whichever return
+// heard the wall; and the point moved off the interval along the wall's normal fails.
+TEST(BinaryConstraints, PointInFrontOfWallConstraintKeepsEveryPairingStepTwoAccepts) {
+  const RelocationConfig config;
+  const std::vector<Pose2> ring = ring_b21();
+  std::mt19937_64 rng(53);
+  std::uniform_int_distribution<int> sensor(0, static_cast<int>(ring.size()) - 1);
+  std::uniform_real_distribution<double> range(0.3, 8.0), turn(-kPi, kPi), within(-1.0, 1.0);
+  int feasible = 0, rejected = 0, far_tried = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int i = sensor(rng), j = sensor(rng);
+    if (i == j) continue;
+    const double radius = trial % 3 == 0 ? 0.2 : 0.0;
+    const std::vector<Observation> obs{{ring[i], range(rng), 0, i, 0}, {ring[j], range(rng), 0, j, 0}};
+    const auto e = make_echoes(obs, 0, 10);
+    const bool wall_first = trial % 2 == 0;  // which return heard the wall
+    const Echo& point_echo = wall_first ? e[1] : e[0];
+    const Echo& wall_echo = wall_first ? e[0] : e[1];
+    const double o_wall = turn(rng), o_point = o_wall + within(rng) * config.beta;
+    const auto noisy = [&](double r) { return r + within(rng) * 0.99 * config.range_tolerance; };
+    const V m = unit(wall_echo.heading + o_wall);  // from the sensor to the wall
+    const V foot = wall_echo.s + noisy(wall_echo.range) * m, along(-m.y(), m.x());
+    const V p = point_echo.s + (noisy(point_echo.range) + radius) * unit(point_echo.heading + o_point);
+    const Target point = radius > 0.0 ? Target::cylinder(p, radius) : Target::corner(p);
+    const Target wall = Target::plane(foot - 20.0 * along, foot + 20.0 * along, FreeSide::Left);  // faces the sensor
+    const Scene scene(wall_first ? std::vector<Target>{wall, point} : std::vector<Target>{point, wall});
+    const std::vector<Face> faces = make_faces(scene);
+    ASSERT_EQ(faces.size(), 2u);
+    const EchoPair pair(e[0], e[1], config);
+    const Matcher matcher(scene, config);
+    HeadingInterval h;
+    std::vector<Match> matches;
+    const int k = wall_first ? 1 : 0;  // EchoPair's index: [0] when e1 heard the point
+    if (matcher.feasible(PlacedPose(Pose2{0, 0, 0}), e[0], 0, e[1], 1, h, matches)) {
+      ++feasible;
+      ASSERT_TRUE(binary_constraints(pair, faces[0], faces[1], config)) << "sensors " << i << ", " << j;
+    }
+    const Face& wall_face = faces[wall_first ? 0 : 1];
+    for (double beyond : {pair.wall_hi[k] + radius + 0.05, pair.wall_lo[k] - radius - 0.05}) {
+      std::vector<Face> moved = faces;
+      Face& pf = moved[wall_first ? 1 : 0];
+      pf.p += (beyond - (wall_face.n.dot(pf.p) - wall_face.c)) * wall_face.n;
+      ++far_tried;
+      rejected += !binary_constraints(pair, moved[0], moved[1], config);
+    }
+  }
+  EXPECT_GT(feasible, 1000);
+  EXPECT_EQ(rejected, far_tried);
+}
+
 // How much the constraint prunes: two sensors looking opposite ways, 4 m returns each. The
 // loci alone allow any distance up to 8.5 m; the cones only 6.4 - 8.7 m (the distance is about
 // R1 + R2 when the targets lie along the axes, 2 x 4 cos 25 deg when they lie beta apart).
