@@ -179,6 +179,14 @@ EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& confi
   in_front_of_wall(e2, e1, config, wall_lo[1], wall_hi[1]);
 }
 
+std::vector<const Echo*> echoes_by_observation(std::span<const Echo> echoes) {
+  int size = 0;
+  for (const Echo& e : echoes) size = std::max(size, e.observation + 1);
+  std::vector<const Echo*> out(static_cast<std::size_t>(size), nullptr);
+  for (const Echo& e : echoes) out[e.observation] = &e;
+  return out;
+}
+
 bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config) {
   const Echo &e1 = pair.e1, &e2 = pair.e2;
   // Binary angle constraint: both planes imply a robot heading, theta_t - theta_s, within

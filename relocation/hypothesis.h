@@ -57,6 +57,10 @@ struct Echo {
 
 std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range);
 
+// The echoes by observation index (nullptr where an observation made none): matches name
+// their return by observation, and a segment has hundreds of both.
+std::vector<const Echo*> echoes_by_observation(std::span<const Echo> echoes);
+
 // Two returns of one frame, prepared once for the binary constraints of all their pairings.
 struct EchoPair {
   EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& config);

@@ -8,10 +8,10 @@
 
 namespace echoloc {
 
-double Matcher::offset_of(const PlacedPose& robot, std::span<const Echo> echoes, const Match& m) const {
-  const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
-  const Eigen::Vector2d s = robot.sensor(*e);
-  return robot.offset(*e, reflection(s, scene_.targets()[m.target]).point - s);
+double Matcher::offset_of(const PlacedPose& robot, const std::vector<const Echo*>& echoes, const Match& m) const {
+  const Echo& e = *echoes[m.observation];
+  const Eigen::Vector2d s = robot.sensor(e);
+  return robot.offset(e, reflection(s, scene_.targets()[m.target]).point - s);
 }
 
 bool Matcher::candidate(const PlacedPose& robot, const Echo& e, int target, const HeadingInterval& h,
@@ -91,11 +91,16 @@ bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, H
                               std::vector<Match>& matches, int needed) const {
   const PlacedPose robot(pose);
   thread_local std::vector<Candidate> found;
+  thread_local std::vector<char> matched;  // by observation: the echoes `matches` already holds
+  matched.clear();
+  for (const Match& m : matches) {
+    if (m.observation >= static_cast<int>(matched.size())) matched.resize(m.observation + 1, 0);
+    matched[m.observation] = 1;
+  }
   int left = static_cast<int>(echoes.size() - matches.size());  // echoes still to try
   Sweep cones = sweep(h);  // changes only when a match narrows h
   for (const Echo& e : echoes) {
-    if (std::any_of(matches.begin(), matches.end(), [&](const Match& m) { return m.observation == e.observation; }))
-      continue;
+    if (e.observation < static_cast<int>(matched.size()) && matched[e.observation]) continue;
     --left;
     candidates(robot, e, h, cones, matches, found);
     for (const Candidate& c : found)
@@ -112,8 +117,9 @@ bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, H
 double Matcher::trial_heading_offset(const Pose2& pose, std::span<const Echo> echoes,
                                      const std::vector<Match>& matches, const HeadingInterval& h) const {
   const PlacedPose robot(pose);
+  const std::vector<const Echo*> by_observation = echoes_by_observation(echoes);
   std::vector<double> offsets;
-  for (const Match& m : matches) offsets.push_back(offset_of(robot, echoes, m));
+  for (const Match& m : matches) offsets.push_back(offset_of(robot, by_observation, m));
   const double mean = offsets.empty() ? 0.0 : circular_mean(offsets);
   return h.empty() ? mean : std::clamp(mean, h.lo, h.hi);
 }
@@ -121,10 +127,11 @@ double Matcher::trial_heading_offset(const Pose2& pose, std::span<const Echo> ec
 HeadingInterval Matcher::heading_interval(const Pose2& pose, std::span<const Echo> echoes,
                                           const std::vector<Match>& matches) const {
   const PlacedPose robot(pose);
+  const std::vector<const Echo*> by_observation = echoes_by_observation(echoes);
   HeadingInterval h;
   const double half = 0.5 * config_.beta;
   for (const Match& m : matches) {
-    const double offset = offset_of(robot, echoes, m);
+    const double offset = offset_of(robot, by_observation, m);
     h.lo = std::max(h.lo, offset - half);
     h.hi = std::min(h.hi, offset + half);
   }

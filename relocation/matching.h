@@ -73,8 +73,9 @@ class Matcher {
                   const std::vector<Match>& matches, std::vector<Candidate>& out) const;
   bool visible(const PlacedPose& robot, const Echo& e, const Candidate& c) const;
   void accept(const Echo& e, const Candidate& c, HeadingInterval& h, std::vector<Match>& matches) const;
-  // The robot heading offset at which the matched sensor looks straight at its target.
-  double offset_of(const PlacedPose& robot, std::span<const Echo> echoes, const Match& m) const;
+  // The robot heading offset at which the matched sensor looks straight at its target (the
+  // echoes by observation: echoes_by_observation).
+  double offset_of(const PlacedPose& robot, const std::vector<const Echo*>& echoes, const Match& m) const;
 
   const Scene& scene_;
   const RelocationConfig& config_;

@@ -62,10 +62,11 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
   std::vector<std::pair<const Echo*, ResidualTarget>> terms;
   std::vector<RangeCost> ranges;
   std::vector<BearingCost> bearings;
+  const std::vector<const Echo*> by_observation = echoes_by_observation(echoes);
   for (const Match& m : matches) {
-    const auto e = std::find_if(echoes.begin(), echoes.end(), [&](const Echo& x) { return x.observation == m.observation; });
+    const Echo* e = by_observation[m.observation];
     const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
-    terms.emplace_back(&*e, t);
+    terms.emplace_back(e, t);
     ranges.emplace_back(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range);
     bearings.emplace_back(*e, t, config.beta, config.bearing_sigma, config.angle_sigma);
   }
