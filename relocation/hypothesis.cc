@@ -293,7 +293,7 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
                        const RelocationConfig& config, TrialPose out[2]) {
   const double slack = config.range_tolerance, agree = std::cos(config.beta);
   int n = 0;
-  auto emit = [&](const Eigen::Vector2d& P, const Heading& H) { out[n++] = {P, std::atan2(H.y(), H.x()), H}; };
+  auto emit = [&](const Eigen::Vector2d& P, const Heading& H) { out[n++] = {P, H}; };
   if (f1.is_plane() && f2.is_plane()) {
     // The heading follows from the two normals (the binary angle constraint held); the two
     // lines meet in one point.
@@ -334,10 +334,9 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
   return n;
 }
 
-PlacedPose::PlacedPose(const Pose2& p) : pose(p), P(p.x, p.y), c(std::cos(p.theta)), s(std::sin(p.theta)) {}
+PlacedPose::PlacedPose(const Pose2& p) : P(p.x, p.y), c(std::cos(p.theta)), s(std::sin(p.theta)) {}
 
-PlacedPose::PlacedPose(const TrialPose& t)
-    : pose{t.position.x(), t.position.y(), t.theta}, P(t.position), c(t.heading.x()), s(t.heading.y()) {}
+PlacedPose::PlacedPose(const TrialPose& t) : P(t.position), c(t.heading.x()), s(t.heading.y()) {}
 
 double PlacedPose::offset(const Echo& e, const Eigen::Vector2d& v) const {
   const Eigen::Vector2d a = axis(e);

@@ -11,6 +11,7 @@
 // Eq. 3.2): theta = mean_i(theta_t,i - theta_s,i), iterated with P since theta_t of a point
 // depends on where the sensor is.
 #include <Eigen/Core>
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -98,8 +99,9 @@ bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Fa
 
 struct TrialPose {
   Eigen::Vector2d position{0, 0};
-  double theta = 0;
   Eigen::Vector2d heading{1, 0};  // (cos theta, sin theta)
+  // theta itself, for the few trial poses that pass step 2.
+  double theta() const { return std::atan2(heading.y(), heading.x()); }
 };
 
 // A robot pose with its rotation evaluated once, so that sensor positions, axes and cone
@@ -113,7 +115,6 @@ struct PlacedPose {
   // Angle from sensor e's axis to direction v: theta_t - (theta + theta_s), in (-pi, pi].
   double offset(const Echo& e, const Eigen::Vector2d& v) const;
 
-  Pose2 pose;
   Eigen::Vector2d P;
   double c, s;
 };

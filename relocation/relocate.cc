@@ -372,7 +372,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
           if (!search.matcher.feasible(PlacedPose(trials[t]), e1, faces_[p].target, e2, faces_[q].target, h, matches))
             continue;
           ++stats.feasible_poses;
-          step3(Pose2{trials[t].position.x(), trials[t].position.y(), trials[t].theta}, h, std::move(matches));
+          step3(Pose2{trials[t].position.x(), trials[t].position.y(), trials[t].theta()}, h, std::move(matches));
         }
       }
       if (until != Clock::time_point::max() && (since_clock += near.size()) > 4096) {

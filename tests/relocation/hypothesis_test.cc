@@ -61,7 +61,7 @@ Face face_of(const std::vector<Face>& faces, int k, const V& p) {
 }
 
 bool near_truth(const TrialPose& t, const Pose2& truth, double xy = 0.01, double theta = 1.0 * kDeg) {
-  return (t.position - truth.translation()).norm() <= xy && std::abs(wrap_angle(t.theta - truth.theta)) <= theta;
+  return (t.position - truth.translation()).norm() <= xy && std::abs(wrap_angle(t.theta() - truth.theta)) <= theta;
 }
 
 // One pairing of sensors i and j of a B21 ring with targets placed in front of them.
@@ -97,7 +97,7 @@ std::string describe(int n, const TrialPose* out, const Pose2& truth) {
                   ", " + std::to_string(truth.theta / kDeg) + ")";
   for (int k = 0; k < n; ++k)
     s += "; (" + std::to_string(out[k].position.x()) + ", " + std::to_string(out[k].position.y()) + ", " +
-         std::to_string(out[k].theta / kDeg) + ")";
+         std::to_string(out[k].theta() / kDeg) + ")";
   return s;
 }
 
