@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <queue>
 #include <unordered_map>
 
@@ -67,6 +68,7 @@ class Builder {
                     config.drift_per_metre * std::max(0.0, o.travelled);
       rays_.push_back(r);
       index_.push_back(k);
+      sector_.push_back(sector_of(std::atan2(r.u.y(), r.u.x())));
     }
     assigned_.assign(rays_.size(), false);
   }
@@ -81,13 +83,37 @@ class Builder {
   }
 
  private:
+  // The rays near one place, also sorted by the sector their axis points into: only a ray
+  // whose axis lies within beta/2 of a wall's normal can agree with the wall, so a plane's
+  // vote looks at the few sectors around its normal (a quarter of the rays of a 24-sonar ring).
+  struct Near {
+    static constexpr int kSectors = 16;
+    std::vector<int> all, by_sector;
+    std::array<int, kSectors + 1> start{};
+  };
+  static int sector_of(double angle) {  // angle in [-pi, pi]
+    const int k = static_cast<int>(std::floor((angle + std::numbers::pi) / (2.0 * std::numbers::pi) * Near::kSectors));
+    return std::clamp(k, 0, Near::kSectors - 1);
+  }
+  void sort_by_sector(Near& near) const {
+    near.start.fill(0);
+    for (int k : near.all) ++near.start[sector_[k] + 1];
+    for (int k = 0; k < Near::kSectors; ++k) near.start[k + 1] += near.start[k];
+    std::array<int, Near::kSectors> next;
+    std::copy(near.start.begin(), near.start.end() - 1, next.begin());
+    near.by_sector.resize(near.all.size());
+    for (int k : near.all) near.by_sector[next[sector_[k]]++] = k;
+  }
+
   // Hypotheses from pairs of nearby rays, each voted for by the rays near the pair.
   void hypothesise(const RayGrid& grid) {
-    std::vector<int> near;
+    Near near_rays;
+    std::vector<int>& near = near_rays.all;
     for (int i = 0; i < int(rays_.size()); ++i) {
       const Ray& a = rays_[i];
       near.clear();
       grid.near(a.s, [&](int k) { near.push_back(k); });
+      sort_by_sector(near_rays);
       for (int j : near) {
         if (j <= i) continue;
         const Ray& b = rays_[j];
@@ -103,7 +129,7 @@ class Builder {
           Hypothesis h;
           h.pair = {i, j};
           h.line = lines[t];
-          if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near);
+          if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near_rays);
         }
         Eigen::Vector2d points[2];
         for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
@@ -111,21 +137,34 @@ class Builder {
           h.pair = {i, j};
           h.plane = false;
           h.p = points[t];
-          if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near);
+          if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near_rays);
         }
       }
     }
   }
 
-  void vote(const Hypothesis& h, const std::vector<int>& near) {
-    // The model's test chosen once, not per ray: this loop is most of the local map's time.
-    const auto count = [&](const auto& agree) {
-      int n = 0;
-      for (int k : near) n += agree(rays_[k]);
+  // The rays near the pair agreeing with h (this loop is most of the local map's time).
+  int votes_for(const Hypothesis& h, const Near& near) const {
+    int n = 0;
+    if (!h.plane) {
+      for (int k : near.all) n += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
       return n;
-    };
-    const int votes = h.plane ? count([&](const Ray& r) { return fusion::agrees(h.line, r, cos_half_); })
-                              : count([&](const Ray& r) { return fusion::agrees(h.p, r, cos_half_, h.radius); });
+    }
+    // The sectors meeting the normal's +-beta/2 (and a microradian: rounding), wrapping round.
+    const double normal = std::atan2(h.line.n.y(), h.line.n.x()), half = 0.5 * config_.beta + 1e-6;
+    const double width = 2.0 * std::numbers::pi / Near::kSectors;
+    const int first = static_cast<int>(std::floor((normal - half + std::numbers::pi) / width));
+    const int last = static_cast<int>(std::floor((normal + half + std::numbers::pi) / width));
+    for (int j = first; j <= std::min(last, first + Near::kSectors - 1); ++j) {
+      const int sector = ((j % Near::kSectors) + Near::kSectors) % Near::kSectors;
+      for (int q = near.start[sector]; q < near.start[sector + 1]; ++q)
+        n += fusion::agrees(h.line, rays_[near.by_sector[q]], cos_half_);
+    }
+    return n;
+  }
+
+  void vote(const Hypothesis& h, const Near& near) {
+    const int votes = votes_for(h, near);
     if (votes < config_.min_support) return;
     queue_.push({votes, int(hypotheses_.size())});
     hypotheses_.push_back(h);
@@ -330,7 +369,8 @@ class Builder {
   const LocalMapConfig& config_;
   const double cos_half_;
   std::vector<Ray> rays_;
-  std::vector<int> index_;  // ray -> observation
+  std::vector<int> index_;   // ray -> observation
+  std::vector<int> sector_;  // ray -> the sector its axis points into (Near)
   std::vector<bool> assigned_;
   std::vector<Hypothesis> hypotheses_;
   std::priority_queue<std::pair<int, int>> queue_;  // (votes, hypothesis); ties: later first
