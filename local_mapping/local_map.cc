@@ -68,9 +68,12 @@ class Builder {
                     config.drift_per_metre * std::max(0.0, o.travelled);
       rays_.push_back(r);
       index_.push_back(k);
-      sector_.push_back(sector_of(std::atan2(r.u.y(), r.u.x())));
+      sector_.push_back(BySector::sector_of(std::atan2(r.u.y(), r.u.x())));
     }
     assigned_.assign(rays_.size(), false);
+    std::vector<int> all(rays_.size());
+    for (int k = 0; k < int(rays_.size()); ++k) all[k] = k;
+    all_by_sector_.assign(all, sector_);
   }
 
   LocalMap run() {
@@ -83,37 +86,53 @@ class Builder {
   }
 
  private:
-  // The rays near one place, also sorted by the sector their axis points into: only a ray
-  // whose axis lies within beta/2 of a wall's normal can agree with the wall, so a plane's
-  // vote looks at the few sectors around its normal (a quarter of the rays of a 24-sonar ring).
-  struct Near {
+  // Rays sorted by the sector (of 16) their axis points into. A ray agrees with a wall only
+  // if its axis lies within beta/2 of the wall's normal (Eq. 3.2), so a wall's votes and
+  // support are looked for in the few sectors around its normal: a quarter of the rays of a
+  // 24-sonar ring.
+  struct BySector {
     static constexpr int kSectors = 16;
-    std::vector<int> all, by_sector;
+    std::vector<int> rays;
     std::array<int, kSectors + 1> start{};
+
+    // `all` (ray indices), each sector in the order given.
+    void assign(const std::vector<int>& all, const std::vector<int>& sector_of_ray) {
+      start.fill(0);
+      for (int k : all) ++start[sector_of_ray[k] + 1];
+      for (int k = 0; k < kSectors; ++k) start[k + 1] += start[k];
+      std::array<int, kSectors> next;
+      std::copy(start.begin(), start.end() - 1, next.begin());
+      rays.resize(all.size());
+      for (int k : all) rays[next[sector_of_ray[k]]++] = k;
+    }
+    static int sector_of(double angle) {  // angle in [-pi, pi]
+      const int k = static_cast<int>(std::floor((angle + std::numbers::pi) / (2.0 * std::numbers::pi) * kSectors));
+      return std::clamp(k, 0, kSectors - 1);
+    }
+    // Visits the rays of the sectors meeting the axes within beta/2 of `normal` (and a
+    // microradian, for rounding), wrapping round.
+    template <class Visit>
+    void near_axis(const Eigen::Vector2d& normal, double beta, Visit visit) const {
+      const double angle = std::atan2(normal.y(), normal.x()), half = 0.5 * beta + 1e-6;
+      const double width = 2.0 * std::numbers::pi / kSectors;
+      const int first = static_cast<int>(std::floor((angle - half + std::numbers::pi) / width));
+      const int last = static_cast<int>(std::floor((angle + half + std::numbers::pi) / width));
+      for (int j = first; j <= std::min(last, first + kSectors - 1); ++j) {
+        const int sector = ((j % kSectors) + kSectors) % kSectors;
+        for (int q = start[sector]; q < start[sector + 1]; ++q) visit(rays[q]);
+      }
+    }
   };
-  static int sector_of(double angle) {  // angle in [-pi, pi]
-    const int k = static_cast<int>(std::floor((angle + std::numbers::pi) / (2.0 * std::numbers::pi) * Near::kSectors));
-    return std::clamp(k, 0, Near::kSectors - 1);
-  }
-  void sort_by_sector(Near& near) const {
-    near.start.fill(0);
-    for (int k : near.all) ++near.start[sector_[k] + 1];
-    for (int k = 0; k < Near::kSectors; ++k) near.start[k + 1] += near.start[k];
-    std::array<int, Near::kSectors> next;
-    std::copy(near.start.begin(), near.start.end() - 1, next.begin());
-    near.by_sector.resize(near.all.size());
-    for (int k : near.all) near.by_sector[next[sector_[k]]++] = k;
-  }
 
   // Hypotheses from pairs of nearby rays, each voted for by the rays near the pair.
   void hypothesise(const RayGrid& grid) {
-    Near near_rays;
-    std::vector<int>& near = near_rays.all;
+    std::vector<int> near;
+    BySector near_by_sector;
     for (int i = 0; i < int(rays_.size()); ++i) {
       const Ray& a = rays_[i];
       near.clear();
       grid.near(a.s, [&](int k) { near.push_back(k); });
-      sort_by_sector(near_rays);
+      near_by_sector.assign(near, sector_);
       for (int j : near) {
         if (j <= i) continue;
         const Ray& b = rays_[j];
@@ -129,7 +148,7 @@ class Builder {
           Hypothesis h;
           h.pair = {i, j};
           h.line = lines[t];
-          if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near_rays);
+          if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near, near_by_sector);
         }
         Eigen::Vector2d points[2];
         for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
@@ -137,34 +156,19 @@ class Builder {
           h.pair = {i, j};
           h.plane = false;
           h.p = points[t];
-          if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near_rays);
+          if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near, near_by_sector);
         }
       }
     }
   }
 
   // The rays near the pair agreeing with h (this loop is most of the local map's time).
-  int votes_for(const Hypothesis& h, const Near& near) const {
-    int n = 0;
-    if (!h.plane) {
-      for (int k : near.all) n += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
-      return n;
-    }
-    // The sectors meeting the normal's +-beta/2 (and a microradian: rounding), wrapping round.
-    const double normal = std::atan2(h.line.n.y(), h.line.n.x()), half = 0.5 * config_.beta + 1e-6;
-    const double width = 2.0 * std::numbers::pi / Near::kSectors;
-    const int first = static_cast<int>(std::floor((normal - half + std::numbers::pi) / width));
-    const int last = static_cast<int>(std::floor((normal + half + std::numbers::pi) / width));
-    for (int j = first; j <= std::min(last, first + Near::kSectors - 1); ++j) {
-      const int sector = ((j % Near::kSectors) + Near::kSectors) % Near::kSectors;
-      for (int q = near.start[sector]; q < near.start[sector + 1]; ++q)
-        n += fusion::agrees(h.line, rays_[near.by_sector[q]], cos_half_);
-    }
-    return n;
-  }
-
-  void vote(const Hypothesis& h, const Near& near) {
-    const int votes = votes_for(h, near);
+  void vote(const Hypothesis& h, const std::vector<int>& near, const BySector& near_by_sector) {
+    int votes = 0;
+    if (h.plane)
+      near_by_sector.near_axis(h.line.n, config_.beta, [&](int k) { votes += fusion::agrees(h.line, rays_[k], cos_half_); });
+    else
+      for (int k : near) votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
     if (votes < config_.min_support) return;
     queue_.push({votes, int(hypotheses_.size())});
     hypotheses_.push_back(h);
@@ -173,6 +177,13 @@ class Builder {
   // The unassigned rays agreeing with h (all of them, not only those near its pair).
   std::vector<int> support_of(const Hypothesis& h) const {
     std::vector<int> out;
+    if (h.plane) {  // in ray order, as the fits expect
+      all_by_sector_.near_axis(h.line.n, config_.beta, [&](int k) {
+        if (!assigned_[k] && fusion::agrees(h.line, rays_[k], cos_half_)) out.push_back(k);
+      });
+      std::sort(out.begin(), out.end());
+      return out;
+    }
     for (int k = 0; k < int(rays_.size()); ++k)
       if (!assigned_[k] && agrees(h, rays_[k], cos_half_)) out.push_back(k);
     return out;
@@ -370,7 +381,8 @@ class Builder {
   const double cos_half_;
   std::vector<Ray> rays_;
   std::vector<int> index_;   // ray -> observation
-  std::vector<int> sector_;  // ray -> the sector its axis points into (Near)
+  std::vector<int> sector_;  // ray -> the sector its axis points into (BySector)
+  BySector all_by_sector_;
   std::vector<bool> assigned_;
   std::vector<Hypothesis> hypotheses_;
   std::priority_queue<std::pair<int, int>> queue_;  // (votes, hypothesis); ties: later first
