@@ -71,6 +71,13 @@ def report(context, results):
         out.append("### Segment relocation (realistic sonar drives, 8 segments each)\n")
         out.append(table(["drive", "window", "features", "returns", "median CPU ms", "p95 CPU ms", "median wall ms", "peak MiB"], rows))
 
+    maps = pick(["BM_LocalMap"])
+    if maps:
+        rows = [[p[0].replace("BM_LocalMap_", ""), p[1], num(b.get("local_features")), num(b.get("median_cpu_ms"), 2),
+                 num(b.get("p95_cpu_ms"), 2), num(b.get("peak_MiB"), 2)] for p, b in maps]
+        out.append("### Local maps alone (the segments above: their returns fused into features)\n")
+        out.append(table(["drive", "window", "local features (mean)", "median CPU ms", "p95 CPU ms", "peak MiB"], rows))
+
     feats = pick(["BM_Scaling_Corridor", "BM_Scaling_RoomGrid"])
     if feats:
         rows = []
