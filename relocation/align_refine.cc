@@ -20,10 +20,8 @@ Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points,
   PoseProblem problem;
   problem.add<PointToPointError, 2>(std::move(point_terms), loss);
   problem.add<PointToLineError, 1>(std::move(line_terms), loss);
-  if (!problem.solve(pose, 25)) return initial;
-
-  Pose2 refined{pose[0], pose[1], wrap_angle(pose[2])};
-  return refined.finite() ? refined : initial;
+  if (!problem.solve(pose, 25)) return initial;  // solve() leaves only finite poses
+  return {pose[0], pose[1], wrap_angle(pose[2])};
 }
 
 }  // namespace echoloc::alignment
