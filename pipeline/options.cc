@@ -36,6 +36,7 @@ po::options_description RelocationOptions::describe() {
       ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
       ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
       ("scan-generators", po::value(&scan_generators_)->default_value(scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
+      ("scan-by-kind", po::value(&scan_by_kind_)->default_value(scan_by_kind_), "segments (local-map): when at least this share of a frame's returns were fused into walls, its search first pairs each return only with faces of the kind it was fused into (above 1: never)")
       ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
       ("converge-rounds", po::value(&converge_rounds_)->default_value(converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
@@ -75,6 +76,7 @@ SegmentConfig RelocationOptions::segment() const {
   s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
   s.scan_frames = scan_frames_;
   s.scan_generators = scan_generators_;
+  s.scan_by_kind = scan_by_kind_;
   s.rescan_delta = rescan_delta_;
   s.converge_rounds = converge_rounds_;
   s.search_below = search_below_;

@@ -29,6 +29,7 @@ class RelocationOptions {
   double scan_below_ = SegmentConfig{}.scan_below;
   int scan_frames_ = SegmentConfig{}.scan_frames;
   int scan_generators_ = SegmentConfig{}.scan_generators;
+  double scan_by_kind_ = SegmentConfig{}.scan_by_kind;
   int rescan_delta_ = SegmentConfig{}.rescan_delta;
   int converge_rounds_ = SegmentConfig{}.converge_rounds;
   double search_below_ = SegmentConfig{}.search_below;

@@ -22,6 +22,8 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
   if (segment.rescan_delta < 0) throw ConfigError("rescan_delta must be zero or more");
+  if (!(segment.scan_by_kind >= 0.0))
+    throw ConfigError("scan_by_kind must be a share of the returns, 0 or more (above 1: never)");
   if (segment.scan_generators != 0 && (segment.scan_generators < 2 || segment.scan_generators > 1000))
     throw ConfigError("scan_generators must be 0 or between 2 and 1000");
   if (segment.converge_rounds < 0 || segment.converge_rounds > 100)
@@ -36,16 +38,32 @@ bool one_frame(std::span<const Observation> observations) {
                      [&](const Observation& o) { return o.frame == observations.front().frame; });
 }
 
-// The observations of up to `count` frames: the last frame's, then the others' with the most
-// returns first (among equals, the later frame: its returns carry the least odometry).
-std::vector<std::vector<Observation>> scan_frames(std::span<const Observation> observations, int count) {
-  std::map<int, std::vector<Observation>, std::greater<>> by_frame;
-  for (const Observation& o : observations) by_frame[o.frame].push_back(o);
-  std::vector<std::vector<Observation>> frames;
-  for (auto& [frame, obs] : by_frame) frames.push_back(std::move(obs));
+// The indices of the observations of up to `count` frames: the last frame's, then the
+// others' with the most returns first (among equals, the later frame: its returns carry the
+// least odometry).
+std::vector<std::vector<int>> scan_frames(std::span<const Observation> observations, int count) {
+  std::map<int, std::vector<int>, std::greater<>> by_frame;
+  for (int k = 0; k < static_cast<int>(observations.size()); ++k) by_frame[observations[k].frame].push_back(k);
+  std::vector<std::vector<int>> frames;
+  for (auto& [frame, indices] : by_frame) frames.push_back(std::move(indices));
   std::stable_sort(frames.begin() + 1, frames.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   frames.resize(std::min<std::size_t>(frames.size(), std::max(0, count)));
   return frames;
+}
+
+using Heard = Relocator::TreeOptions::Heard;
+
+// What each return heard, by the local map: a Plane if it supports walls only, a Point if
+// corners, edges or cylinders only, else Any.
+std::vector<Heard> heard_by_local_map(const LocalMap& local, std::size_t returns) {
+  std::vector<unsigned char> kinds(returns, 0);  // bit 0: a wall's support, bit 1: a point's
+  for (const LocalFeature& f : local.features)
+    for (int k : f.support) kinds[k] |= f.target.type == TargetType::Plane ? 1 : 2;
+  std::vector<Heard> heard(returns, Heard::Any);
+  for (std::size_t k = 0; k < returns; ++k)
+    if (kinds[k] == 1) heard[k] = Heard::Plane;
+    else if (kinds[k] == 2) heard[k] = Heard::Point;
+  return heard;
 }
 
 // Within the clustering tolerances, doubled: a scan's pose against one refined by a segment.
@@ -90,12 +108,20 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   // Stage 2: too little explained, so the interpretation tree over one frame's returns (a
   // single scan, carried into the last frame like every return) adds its poses, verified with
   // the others; the last frame, then the fullest others, until enough is explained.
-  const auto add_scan = [&](const std::vector<Observation>& frame, std::optional<int> delta, int generators) {
+  const std::vector<Heard> heard = heard_by_local_map(local, observations.size());
+  const auto add_scan = [&](const std::vector<int>& frame, std::optional<int> delta, int generators, bool by_kind) {
+    std::vector<Observation> returns;
+    std::vector<Heard> kinds;
+    for (int k : frame) {
+      returns.push_back(observations[k]);
+      kinds.push_back(heard[k]);
+    }
     Relocator::TreeOptions options;
     options.until = until;
     options.delta = delta;
     options.generators = generators;
-    const RelocationResult scan = relocator_.relocate(frame, options);
+    if (by_kind) options.heard = kinds;
+    const RelocationResult scan = relocator_.relocate(returns, options);
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
     tally(result);
@@ -103,15 +129,29 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     if (result.solutions.empty()) result.solutions = scan.solutions;
     return scan;
   };
+  // Whether a frame's search found the pose best verified so far too.
+  const auto found_best = [&](const RelocationResult& scan) {
+    return std::any_of(scan.solutions.begin(), scan.solutions.end(), [&](const Solution& s) {
+      return same_place(s.pose, result.solutions.front().pose, relocator_.config());
+    });
+  };
   // A frame's tree pairs its first scan_generators returns only: its poses are hypotheses.
-  const std::vector<std::vector<Observation>> frames = scan_frames(observations, segment_.scan_frames);
-  for (const std::vector<Observation>& frame : frames) {
+  const std::vector<std::vector<int>> frames = scan_frames(observations, segment_.scan_frames);
+  for (const std::vector<int>& frame : frames) {
     if (explains(result, segment_.scan_below) || !time_left()) break;
-    const RelocationResult scan = add_scan(frame, std::nullopt, segment_.scan_generators);
+    // Where the local map fused enough of the frame's returns into walls, its search first
+    // pairs them by what they heard: it ends stage 2 if that explains enough, or if the
+    // aligned pose is still the best and that search found it too (two sources agreeing).
+    const auto walls = std::count_if(frame.begin(), frame.end(), [&](int k) { return heard[k] == Heard::Plane; });
+    if (static_cast<double>(walls) >= segment_.scan_by_kind * static_cast<double>(frame.size())) {
+      const bool aligned = !result.solutions.empty();
+      const Pose2 best = aligned ? result.solutions.front().pose : Pose2{};
+      const RelocationResult by_kind = add_scan(frame, std::nullopt, segment_.scan_generators, true);
+      if (explains(result, segment_.scan_below) || !time_left()) break;
+      if (aligned && same_place(best, result.solutions.front().pose, relocator_.config()) && found_best(by_kind)) break;
+    }
     // The frame's own search found the best pose too: more frames would only confirm it.
-    if (std::any_of(scan.solutions.begin(), scan.solutions.end(),
-                    [&](const Solution& s) { return same_place(s.pose, result.solutions.front().pose, relocator_.config()); }))
-      break;
+    if (found_best(add_scan(frame, std::nullopt, segment_.scan_generators, false))) break;
   }
   // The whole tree is needed unless the best pose explains search_below of the returns with
   // confidence (search_margin_sigmas binomial standard deviations).
@@ -143,7 +183,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   // from.
   if (!frames.empty() && segment_.rescan_delta > relocator_.config().delta && !explains(result, segment_.scan_below) &&
       tree_needed() && time_left())
-    add_scan(frames.front(), segment_.rescan_delta, 0);
+    add_scan(frames.front(), segment_.rescan_delta, 0, false);
   // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses.
   if (tree_needed() && time_left()) {
     tally(result);

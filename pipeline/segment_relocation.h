@@ -7,6 +7,12 @@
 //   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
 //   while result explains too few returns, for up to scan_frames frames
 //   (the last, then the fullest):
+//     if enough of the frame's returns were fused into walls (scan_by_kind):
+//       poses += relocate(observations of that frame,    // returns paired only with faces of
+//                         heard = what the local map     // the kind they were fused into
+//                                 fused them into)
+//       result = verify(observations, poses)
+//       stop if result explains enough, or its best is still the aligned pose and found again
 //     poses += relocate(observations of that frame,      // the interpretation tree, one scan,
 //                       generators = scan_generators)    // from pairs of its first returns
 //     result = verify(observations, poses)
@@ -67,6 +73,19 @@ struct SegmentConfig {
   // top-1 successes there and on real CSAIL, Intel and Infinite Corridor sonar; with 4,
   // building5's at 10 frames rose 7-fold. 0: the exhaustive search.
   int scan_generators = 6;
+  // A frame's search there is first run with each return paired only with faces of the kind
+  // the local map fused it into (walls, or corners, edges and cylinders; returns fused into
+  // neither, or both, pair with all), when at least this share of the frame's returns were
+  // fused into walls. Most of a frame search's pairings are point with point (90 % in the
+  // simulated corridor), and a return a wall explains needs none of them. That search ends
+  // stage 2 if the verified poses then explain scan_below, or if the aligned pose is still the
+  // best and it found that pose too; otherwise the frame's full search follows. Where the
+  // local map fused few returns into walls (galleries, open space) the labels are poor and the
+  // first search is mostly wasted, hence the share: 0.5 cut the corridor's instructions at 10
+  // frames by 19 % and building5's at 20 by 5 %, with every window's top-1 rank the same on the
+  // simulated drives (W = 10-40) and on real CSAIL (W = 5, 10) and Intel (W = 10, 20) sonar; run
+  // for every frame (0) it cost the corridor at 20 frames 20 % more. Above 1: never.
+  double scan_by_kind = 0.5;
   // Before the whole tree, the last frame's exhaustive search, keeping every pose within this
   // many matches of its best (that search's Delta): a sparse frame's best pose is often a
   // look-alike place, and the segment's returns can pick the truth among its near-best. The

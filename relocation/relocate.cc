@@ -312,6 +312,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations) 
 RelocationResult Relocator::relocate(std::span<const Observation> observations, const TreeOptions& options) const {
   if (options.delta && *options.delta < 0) throw ConfigError("delta must be zero or more");
   if (options.generators < 0 || options.generators == 1) throw ConfigError("generators must be 0 or at least 2");
+  if (!options.heard.empty() && options.heard.size() != observations.size())
+    throw InputError("what the returns heard is given for " + std::to_string(options.heard.size()) + " returns, not " +
+                     std::to_string(observations.size()));
   const Clock::time_point until = std::min(options.until, deadline(Clock::now()));
   Search search(*this, observations, options.delta.value_or(config_.delta));
   const auto& frames = search.frames;
@@ -351,14 +354,21 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   const auto pair_faces = [&](const EchoPair& pair, int p0, int p1, SearchStats& stats, long long& since_clock,
                               const auto& step3) {
     const Echo &e1 = pair.e1, &e2 = pair.e2;
+    // A return heard as a wall pairs with plane faces only, one heard as a point with the others.
+    using Heard = TreeOptions::Heard;
+    const auto heard = [&](const Echo& e) { return options.heard.empty() ? Heard::Any : options.heard[e.observation]; };
+    const Heard h1 = heard(e1), h2 = heard(e2);
+    const auto allowed = [](Heard h, const Face& f) { return h == Heard::Any || (h == Heard::Plane) == f.is_plane(); };
     const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
     // Unary constraint: a face blocked nearer than the range minus r_e cannot have made it.
     const double r1 = e1.range - config_.range_tolerance, r2 = e2.range - config_.range_tolerance;
     for (int p = p0; p < p1 && !late.load(std::memory_order_relaxed); ++p) {
+      if (!allowed(h1, faces_[p])) continue;
       const Neighbours& near = neighbours(p);
       if (r1 > clearance_[p]) continue;
       for (const auto& [distance, q] : near) {
         if (distance > reach) break;
+        if (!allowed(h2, faces_[q])) continue;
         ++stats.pairings;
         if (r2 > clearance_[q] || !binary_constraints(pair, faces_[p], faces_[q], config_)) continue;
         ++stats.constraint_passed;

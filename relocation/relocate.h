@@ -63,10 +63,17 @@ class Relocator {
     // verifies the poses with more returns. A pose is still found if two of its matched returns
     // are among those and fix it.
     int generators = 0;
+    // What made each return, where a caller knows (a local map fused it into a wall, or into
+    // a corner, edge or cylinder): step 1 pairs a return heard as a Plane with plane faces
+    // only, one heard as a Point with the other faces only, one heard as Any with all. Empty:
+    // Any for every return. A hypothesis generator: a pose whose returns are mislabelled is
+    // missed unless two rightly labelled ones fix it. Step 3 matches every face as ever.
+    enum class Heard : unsigned char { Any, Plane, Point };
+    std::span<const Heard> heard;  // one per observation, or empty
   };
 
   // The same search, bounded by `options` (ConfigError for a negative delta or generators
-  // other than 0 or >= 2).
+  // other than 0 or >= 2; InputError for `heard` neither empty nor one per observation).
   RelocationResult relocate(std::span<const Observation> observations, const TreeOptions& options) const;
 
   // Steps 3-5 only, from given trial poses (hypotheses found another way, e.g. by aligning a

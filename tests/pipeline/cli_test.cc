@@ -303,6 +303,8 @@ std::vector<UsageCase> usage_cases() {
       {"NegativeThreads", relocate_args({"--frame", "0", "--threads", "-1"}), "threads"},
       {"ScanBelowAboveOne", relocate_args({"--frames", "0:2", "--scan-below", "2"}), "scan_below"},
       {"RescanDeltaNegative", relocate_args({"--frames", "0:2", "--rescan-delta", "-1"}), "rescan_delta"},
+      {"ScanByKindNegative", relocate_args({"--frames", "0:2", "--scan-by-kind", "-0.5"}), "scan_by_kind"},
+      {"ScanByKindNaN", relocate_args({"--frames", "0:2", "--scan-by-kind", "nan"}), "scan_by_kind"},
       {"ScanGeneratorsOne", relocate_args({"--frames", "0:2", "--scan-generators", "1"}), "scan_generators"},
       {"ScanGeneratorsAbsurd", relocate_args({"--frames", "0:2", "--scan-generators", "100000"}), "scan_generators"},
       {"ConvergeRoundsNegative", relocate_args({"--frames", "0:2", "--converge-rounds", "-1"}), "converge_rounds"},

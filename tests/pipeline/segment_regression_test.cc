@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "geometry/errors.h"
 #include "maps/feature_map.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/segment_relocation.h"
@@ -160,6 +161,36 @@ TEST(SegmentRelocation, ALastFramesSearchFromSixGeneratorsFindsTheSamePlaceWithF
     all_pairings += all.stats.pairings;
   }
   EXPECT_LT(few_pairings * 5, all_pairings * 3);  // measured: 0.56 M against 1.16 M
+}
+
+TEST(SegmentRelocation, AFramesSearchByWhatTheLocalMapHeardSparesPairings) {
+  // The corridor drive at 10 frames, every 100th: where the local map fused at least half a
+  // frame's returns into walls (scan_by_kind), the frame's search first pairs each return only
+  // with faces of its kind, and the frame's full search is paid only where that leaves too
+  // little explained. Every window ends as right as with the full search alone, from a sixth
+  // fewer pairings.
+  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  SegmentConfig never;
+  never.scan_by_kind = 2.0;
+  int windows = 0, by_kind_right = 0, full_right = 0;
+  long long by_kind_pairings = 0, full_pairings = 0;
+  for (int last = 9; last < static_cast<int>(d.log.frames.size()); last += 100) {
+    const Pose2 truth = *d.log.frames[last].truth;
+    const RelocationResult by_kind = relocate_window(d, last - 9, last, SegmentConfig{});
+    const RelocationResult full = relocate_window(d, last - 9, last, never);
+    ++windows;
+    by_kind_right += right(by_kind, truth);
+    full_right += right(full, truth);
+    by_kind_pairings += by_kind.stats.pairings;
+    full_pairings += full.stats.pairings;
+  }
+  EXPECT_GE(windows, 17);
+  EXPECT_EQ(by_kind_right, full_right);
+  EXPECT_GE(full_right, windows - 1);
+  EXPECT_LT(by_kind_pairings * 10, full_pairings * 9);  // measured: 3.16 M against 3.76 M, 17/17 right << by_kind_pairings << " against " << full_pairings;
+  SegmentConfig bad;
+  bad.scan_by_kind = std::nan("");
+  EXPECT_THROW(SegmentRelocator(d.map, d.config, bad), ConfigError);
 }
 
 TEST(SegmentRelocation, AWeakShareOfFewReturnsDoesNotEndTheSearch) {

@@ -230,6 +230,66 @@ TEST(RelocateEndToEnd, AFewGeneratorsFindTheTruthWithFarFewerPairings) {
   }
 }
 
+// A search told what each return heard (TreeOptions::heard; a segment takes it from its local
+// map) pairs a return heard from a wall with plane faces only and one heard from a corner or
+// an edge with the other faces. With the simulator's own labels it finds the truth as often
+// as the full search does (12 of 12), from a quarter of the pairings; with every label swapped
+// (walls called points, points walls) it rarely can, the control that shows the labels decide
+// the pairings.
+// Seeded random poses in a grid of 3 x 2 rooms, 24 sonars, 10 % drop-outs.
+TEST(RelocateEndToEnd, PairingReturnsByWhatTheyHeardFindsTheTruthWithFewerPairings) {
+  using Heard = Relocator::TreeOptions::Heard;
+  const testing::TestScene scene = testing::room_grid(3, 2);
+  const Scene s = make_scene(scene.map);
+  const Relocator relocator(s, RelocationConfig{});
+  const std::vector<Pose2> ring = ring_b21();
+  SimulatorConfig noisy;
+  noisy.dropout = 0.1;
+  const Simulator sim(s, noisy);
+  std::mt19937_64 rng(2026);
+  int trials = 0, full_right = 0, heard_right = 0, swapped_right = 0;
+  long long full_pairings = 0, heard_pairings = 0;
+  for (int t = 0; t < 12; ++t) {
+    const Pose2 truth = testing::random_pose(scene, rng);
+    const std::vector<SimulatedEcho> echoes = sim.scan_detailed(ring, truth, rng);
+    std::vector<Observation> obs;
+    std::vector<Heard> heard, swapped;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      if (!echoes[i].range) continue;
+      obs.push_back({ring[i], *echoes[i].range, 0, static_cast<int>(i), 0.0});
+      ASSERT_EQ(echoes[i].kind, EchoKind::Direct);
+      const bool wall = sim.scene().targets()[echoes[i].target].type == TargetType::Plane;
+      heard.push_back(wall ? Heard::Plane : Heard::Point);
+      swapped.push_back(wall ? Heard::Point : Heard::Plane);
+    }
+    const auto right = [&](const RelocationResult& r) {
+      return !r.solutions.empty() && near_pose(r.solutions[0].pose, truth, 0.10, 5 * kDeg);
+    };
+    const RelocationResult full = relocator.relocate(obs);
+    Relocator::TreeOptions options;
+    options.heard = heard;
+    const RelocationResult by_heard = relocator.relocate(obs, options);
+    options.heard = swapped;
+    const RelocationResult by_swapped = relocator.relocate(obs, options);
+    ++trials;
+    full_right += right(full);
+    heard_right += right(by_heard);
+    swapped_right += right(by_swapped);
+    full_pairings += full.stats.pairings;
+    heard_pairings += by_heard.stats.pairings;
+  }
+  EXPECT_GE(full_right, trials - 1);
+  EXPECT_GE(heard_right, full_right);
+  EXPECT_LE(swapped_right * 4, trials);  // measured: 1 of 12
+  EXPECT_LT(heard_pairings * 3, full_pairings) << heard_pairings << " against " << full_pairings;  // 98 k against 376 k
+  // One label per return, or none.
+  Relocator::TreeOptions short_list;
+  const std::vector<Heard> one{Heard::Plane};
+  short_list.heard = one;
+  const std::vector<Observation> two{{ring[0], 2.0, 0, 0, 0.0}, {ring[1], 2.0, 0, 1, 0.0}};
+  EXPECT_THROW(relocator.relocate(two, short_list), InputError);
+}
+
 // With several threads the tree splits each pair of returns' faces into blocks (maps of 256
 // faces or more) and refines their poses in search order: the result is the one-thread
 // search's bit for bit. Realistic sonar in the 250 m corridor: three single scans and a window
