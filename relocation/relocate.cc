@@ -48,12 +48,19 @@ std::vector<Echo> spread(std::vector<Echo> echoes) {
   return echoes;
 }
 
-// The echoes of each frame, the last frame first, each spread round the ring.
-std::vector<std::vector<Echo>> by_frame(const std::vector<Echo>& echoes, std::span<const Observation> obs) {
+// The echoes of each frame, the last frame first, each spread round the ring; those heard as
+// a wall or a point (`heard`, if given) before those heard as Any, which pair with every face.
+std::vector<std::vector<Echo>> by_frame(const std::vector<Echo>& echoes, std::span<const Observation> obs,
+                                        std::span<const Relocator::TreeOptions::Heard> heard) {
   std::map<int, std::vector<Echo>, std::greater<>> groups;
   for (const Echo& e : echoes) groups[obs[e.observation].frame].push_back(e);
   std::vector<std::vector<Echo>> out;
-  for (auto& [frame, group] : groups) out.push_back(spread(std::move(group)));
+  for (auto& [frame, group] : groups) {
+    out.push_back(spread(std::move(group)));
+    if (!heard.empty())
+      std::stable_partition(out.back().begin(), out.back().end(),
+                            [&](const Echo& e) { return heard[e.observation] != Relocator::TreeOptions::Heard::Any; });
+  }
   return out;
 }
 
@@ -210,9 +217,10 @@ void Relocator::build_index() const {
 // The state of one search: the echoes, the running solution set of Algorithm 1 and the
 // refinements done so far.
 struct Relocator::Search {
-  Search(const Relocator& r, std::span<const Observation> observations, int delta)
+  Search(const Relocator& r, std::span<const Observation> observations, int delta,
+         std::span<const TreeOptions::Heard> heard = {})
       : relocator(r), config(r.config_),
-        frames(by_frame(make_echoes(observations, config.min_range, config.max_range), observations)),
+        frames(by_frame(make_echoes(observations, config.min_range, config.max_range), observations, heard)),
         matcher(r.scene_, config), solutions(config.min_matches, delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   }
@@ -316,7 +324,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     throw InputError("what the returns heard is given for " + std::to_string(options.heard.size()) + " returns, not " +
                      std::to_string(observations.size()));
   const Clock::time_point until = std::min(options.until, deadline(Clock::now()));
-  Search search(*this, observations, options.delta.value_or(config_.delta));
+  Search search(*this, observations, options.delta.value_or(config_.delta), options.heard);
   const auto& frames = search.frames;
   const auto& echoes = search.echoes;
   SolutionSet& solutions = search.solutions;

@@ -66,8 +66,11 @@ class Relocator {
     // What made each return, where a caller knows (a local map fused it into a wall, or into
     // a corner, edge or cylinder): step 1 pairs a return heard as a Plane with plane faces
     // only, one heard as a Point with the other faces only, one heard as Any with all. Empty:
-    // Any for every return. A hypothesis generator: a pose whose returns are mislabelled is
-    // missed unless two rightly labelled ones fix it. Step 3 matches every face as ever.
+    // Any for every return. A frame's returns heard as a Plane or a Point come first among its
+    // generators (spread round the ring among themselves): their pairings are the fewest, and
+    // a return a caller could not label is the likeliest clutter. A hypothesis generator: a
+    // pose is found only from pairs of returns labelled rightly (or Any). Step 3 matches every
+    // face as ever.
     enum class Heard : unsigned char { Any, Plane, Point };
     std::span<const Heard> heard;  // one per observation, or empty
   };
