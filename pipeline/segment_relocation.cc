@@ -139,11 +139,11 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   const std::vector<std::vector<int>> frames = scan_frames(observations, segment_.scan_frames);
   for (const std::vector<int>& frame : frames) {
     if (explains(result, segment_.scan_below) || !time_left()) break;
-    // Where the local map fused enough of the frame's returns into walls, its search first
-    // pairs them by what they heard: it ends stage 2 if that explains enough, or if the
-    // aligned pose is still the best and that search found it too (two sources agreeing).
-    const auto walls = std::count_if(frame.begin(), frame.end(), [&](int k) { return heard[k] == Heard::Plane; });
-    if (static_cast<double>(walls) >= segment_.scan_by_kind * static_cast<double>(frame.size())) {
+    // Where the local map fused enough of the frame's returns, its search first pairs them by
+    // what they heard: it ends stage 2 if that explains enough, or if the best pose before it
+    // is still the best and that search found it too (two sources agreeing).
+    const auto fused = std::count_if(frame.begin(), frame.end(), [&](int k) { return heard[k] != Heard::Any; });
+    if (static_cast<double>(fused) >= segment_.scan_by_kind * static_cast<double>(frame.size())) {
       const bool aligned = !result.solutions.empty();
       const Pose2 best = aligned ? result.solutions.front().pose : Pose2{};
       const RelocationResult by_kind = add_scan(frame, std::nullopt, segment_.scan_generators, true);

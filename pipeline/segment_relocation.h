@@ -7,7 +7,7 @@
 //   result  = verify(observations, poses)                // steps 3-5 of Algorithm 1 over every return
 //   while result explains too few returns, for up to scan_frames frames
 //   (the last, then the fullest):
-//     if enough of the frame's returns were fused into walls (scan_by_kind):
+//     if the local map fused enough of the frame's returns (scan_by_kind):
 //       poses += relocate(observations of that frame,    // returns paired only with faces of
 //                         heard = what the local map     // the kind they were fused into
 //                                 fused them into)
@@ -76,20 +76,21 @@ struct SegmentConfig {
   // A frame's search there is first run with each return paired only with faces of the kind
   // the local map fused it into (walls, or corners, edges and cylinders; returns fused into
   // neither, or into both, pair with all and come last among the generators), when at least
-  // this share of the frame's returns were fused into walls. Most of a frame search's pairings
-  // are point with point (90 % in the simulated corridor), and a return a wall explains needs
-  // none of them. That search ends stage 2 if the verified poses then explain scan_below, or if
-  // the best pose before it is still the best and it found that pose too (two sources
-  // agreeing); otherwise the frame's full search follows. Where the local map fused few of the
-  // frame's returns into walls (galleries, open space) the labels are poor and the first search
-  // is mostly wasted, hence the share. With 0.25, instructions on the simulated drives (W = 10,
-  // 20, 40) fell 29 %, -3 % and 3 % in the 250 m corridor, 12 %, 20 % and 5 % in building5,
-  // -2 %, 0 and 0 in building1, with every window's top-1 rank the same there and on real CSAIL
-  // (W = 5, 10) and Intel (W = 10, 20) sonar; 0 (every frame) cost the corridor at 20 frames
-  // 12 % more. Ending stage 2 whenever the first search found the best pose, without that
-  // agreement, lost the corridor's window of frames 1600-1609 (0.59 of its returns explained,
-  // where the full search finds 0.86). Above 1: never.
-  double scan_by_kind = 0.25;
+  // this share of the frame's returns were fused. Most of a frame search's pairings are point
+  // with point (90 % in the simulated corridor), and a return a wall explains needs none of
+  // them. That search ends stage 2 if the verified poses then explain scan_below, or if the
+  // best pose before it is still the best and it found that pose too (two sources agreeing);
+  // otherwise the frame's full search follows. Where the local map fused few of the frame's
+  // returns (galleries, open space) the first search is mostly wasted, hence the share. With
+  // 0.6, instructions on the simulated drives (W = 10, 20, 40) fell 33 %, -2 % and 3 % in the
+  // 250 m corridor, 14 %, 20 % and 8 % in building5, and -2 %, 0 and 0 in building1, with every
+  // window's top-1 rank the same there and on real CSAIL (W = 5, 10) and Intel (W = 10, 20)
+  // sonar; gated instead by the share fused into walls (0.25), 29 %, -3 %, 3 %, 12 %, 20 %,
+  // 5 %; run for every frame (0), the corridor at 20 frames cost 12 % more. Ending stage 2
+  // whenever the first search found the best pose, without that agreement, lost the corridor's
+  // window of frames 1600-1609 (0.59 of its returns explained, where the full search finds
+  // 0.86). Above 1: never.
+  double scan_by_kind = 0.6;
   // Before the whole tree, the last frame's exhaustive search, keeping every pose within this
   // many matches of its best (that search's Delta): a sparse frame's best pose is often a
   // look-alike place, and the segment's returns can pick the truth among its near-best. The

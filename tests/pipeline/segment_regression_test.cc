@@ -164,11 +164,11 @@ TEST(SegmentRelocation, ALastFramesSearchFromSixGeneratorsFindsTheSamePlaceWithF
 }
 
 TEST(SegmentRelocation, AFramesSearchByWhatTheLocalMapHeardSparesPairings) {
-  // The corridor drive at 10 frames, every 100th: where the local map fused at least a quarter
-  // of a frame's returns into walls (scan_by_kind), the frame's search first pairs each return
-  // only with faces of its kind, and the frame's full search is paid only where that leaves
-  // too little explained. Every window ends as right as with the full search alone, from a
-  // quarter fewer pairings.
+  // The corridor drive at 10 frames, every 100th: where the local map fused at least 60 % of
+  // a frame's returns (scan_by_kind), the frame's search first pairs each return only with
+  // faces of its kind, and the frame's full search is paid only where that leaves
+  // too little explained. Every window ends as right as with the full search alone, from 30 %
+  // fewer pairings.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   SegmentConfig never;
   never.scan_by_kind = 2.0;
@@ -187,7 +187,7 @@ TEST(SegmentRelocation, AFramesSearchByWhatTheLocalMapHeardSparesPairings) {
   EXPECT_GE(windows, 17);
   EXPECT_EQ(by_kind_right, full_right);
   EXPECT_GE(full_right, windows - 1);
-  EXPECT_LT(by_kind_pairings * 5, full_pairings * 4);  // measured: 2.87 M against 3.76 M, 17/17 right
+  EXPECT_LT(by_kind_pairings * 4, full_pairings * 3);  // measured: 2.65 M against 3.76 M, 17/17 right
   SegmentConfig bad;
   bad.scan_by_kind = std::nan("");
   EXPECT_THROW(SegmentRelocator(d.map, d.config, bad), ConfigError);
