@@ -144,11 +144,11 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     // is still the best and that search found it too (two sources agreeing).
     const auto fused = std::count_if(frame.begin(), frame.end(), [&](int k) { return heard[k] != Heard::Any; });
     if (static_cast<double>(fused) >= segment_.scan_by_kind * static_cast<double>(frame.size())) {
-      const bool aligned = !result.solutions.empty();
-      const Pose2 best = aligned ? result.solutions.front().pose : Pose2{};
+      const bool had_best = !result.solutions.empty();
+      const Pose2 best = had_best ? result.solutions.front().pose : Pose2{};
       const RelocationResult by_kind = add_scan(frame, std::nullopt, segment_.scan_generators, true);
       if (explains(result, segment_.scan_below) || !time_left()) break;
-      if (aligned && same_place(best, result.solutions.front().pose, relocator_.config()) && found_best(by_kind)) break;
+      if (had_best && same_place(best, result.solutions.front().pose, relocator_.config()) && found_best(by_kind)) break;
     }
     // The frame's own search found the best pose too: more frames would only confirm it.
     if (found_best(add_scan(frame, std::nullopt, segment_.scan_generators, false))) break;

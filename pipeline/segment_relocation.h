@@ -12,7 +12,7 @@
 //                         heard = what the local map     // the kind they were fused into
 //                                 fused them into)
 //       result = verify(observations, poses)
-//       stop if result explains enough, or its best is still the aligned pose and found again
+//       stop if result explains enough, or its best is the best before and found again
 //     poses += relocate(observations of that frame,      // the interpretation tree, one scan,
 //                       generators = scan_generators)    // from pairs of its first returns
 //     result = verify(observations, poses)
