@@ -1,7 +1,9 @@
 #include "geometry/scene.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "geometry/junction.h"
@@ -52,6 +54,8 @@ struct Scene::Index {
   double cell = 1.0;
   int nx = 1, ny = 1;
   std::vector<int> start, items;
+  int words_per_row = 1;
+  std::vector<std::uint64_t> occupied;  // bit i % 64 of word (row j, i / 64): cell (i, j) holds a target
 
   int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - bounds.min().x()) / cell)), 0, nx - 1); }
   int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - bounds.min().y()) / cell)), 0, ny - 1); }
@@ -63,22 +67,62 @@ struct Scene::Index {
   // Visits the cells of `box` (clipped to the grid) for which `keep(cell box)` holds.
   template <class Keep, class Visit>
   void for_cells(const Eigen::AlignedBox2d& box, Keep keep, Visit visit) const {
-    visit_cells(box, [](int) { return true; }, keep, visit);
-  }
-  // As for_cells, over the cells that hold a target only (once built): most of a query's box
-  // is empty, and an empty cell is skipped before `keep` is asked.
-  template <class Keep, class Visit>
-  void for_full_cells(const Eigen::AlignedBox2d& box, Keep keep, Visit visit) const {
-    visit_cells(box, [&](int c) { return start[c] != start[c + 1]; }, keep, visit);
-  }
-  template <class Full, class Keep, class Visit>
-  void visit_cells(const Eigen::AlignedBox2d& box, Full full, Keep keep, Visit visit) const {
     if (!box.intersects(bounds)) return;
     const int i0 = ix(box.min().x()), i1 = ix(box.max().x());
     const int j0 = iy(box.min().y()), j1 = iy(box.max().y());
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i)
-        if (const int c = j * nx + i; full(c) && keep(cell_box(i, j))) visit(c);
+        if (keep(cell_box(i, j))) visit(j * nx + i);
+  }
+  // As for_cells, over the cells that hold a target only (once built), in the same order:
+  // most of a query's box is empty, and each row's empty cells are skipped 64 at a time
+  // (`occupied`) before `keep` is asked.
+  template <class Keep, class Visit>
+  void for_full_cells(const Eigen::AlignedBox2d& box, Keep keep, Visit visit) const {
+    if (!box.intersects(bounds)) return;
+    const int i0 = ix(box.min().x()), i1 = ix(box.max().x());
+    const int j0 = iy(box.min().y()), j1 = iy(box.max().y());
+    for (int j = j0; j <= j1; ++j)
+      for (int w = i0 / 64; w <= i1 / 64; ++w) {
+        std::uint64_t bits = occupied[static_cast<std::size_t>(j) * words_per_row + w];
+        if (w == i0 / 64) bits &= ~std::uint64_t{0} << (i0 % 64);
+        if (w == i1 / 64 && i1 % 64 != 63) bits &= (std::uint64_t{1} << (i1 % 64 + 1)) - 1;
+        for (; bits != 0; bits &= bits - 1) {
+          const int i = 64 * w + std::countr_zero(bits);
+          if (keep(cell_box(i, j))) visit(j * nx + i);
+        }
+      }
+  }
+
+  // Visits the cells the segment pq touches, column by column (each column's rows from the
+  // segment's y-extent there), widened by a micrometre so that no cell it touches is lost to
+  // rounding; until visit(cell) returns true. A segment's bounding box holds up to L^2 cells of
+  // size 1 for a diagonal path of length L; the segment itself touches about 1.4 L + 2.
+  template <class Visit>
+  void for_cells_along(const Eigen::Vector2d& p, const Eigen::Vector2d& q, Visit visit) const {
+    constexpr double eps = 1e-6;
+    Eigen::AlignedBox2d box(p);
+    box.extend(q);
+    box.min().array() -= eps;
+    box.max().array() += eps;
+    if (!box.intersects(bounds)) return;
+    const Eigen::Vector2d d = q - p;
+    const bool steep = std::abs(d.x()) <= eps;  // within a micrometre of vertical: the box's rows
+    const double slope = steep ? 0.0 : d.y() / d.x();
+    for (int i = ix(box.min().x()), i1 = ix(box.max().x()); i <= i1; ++i) {
+      double ylo = box.min().y(), yhi = box.max().y();
+      if (!steep) {
+        // The segment's y at the column's edges (clipped to its own x-extent), widened.
+        const double x0 = bounds.min().x() + cell * i;
+        const double xa = std::clamp(x0 - eps, box.min().x(), box.max().x());
+        const double xb = std::clamp(x0 + cell + eps, box.min().x(), box.max().x());
+        const double ya = p.y() + (xa - p.x()) * slope, yb = p.y() + (xb - p.x()) * slope;
+        ylo = std::max(ylo, std::min(ya, yb) - eps);
+        yhi = std::min(yhi, std::max(ya, yb) + eps);
+      }
+      for (int j = iy(ylo), j1 = iy(yhi); j <= j1; ++j)
+        if (visit(j * nx + i)) return;
+    }
   }
 
   void build() {
@@ -116,6 +160,12 @@ struct Scene::Index {
       items.push_back(k);
     }
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    words_per_row = (nx + 63) / 64;
+    occupied.assign(static_cast<std::size_t>(words_per_row) * ny, 0);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (const int c = j * nx + i; start[c] != start[c + 1])
+          occupied[static_cast<std::size_t>(j) * words_per_row + i / 64] |= std::uint64_t{1} << (i % 64);
   }
 
   // Derives the free wedge of a point target from the planes meeting at it (geometry/junction.h).
@@ -173,19 +223,18 @@ bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int
   bool hit = false;
   int tested[64];
   int ntested = 0;
-  ix.for_full_cells(
-      box, [&](const Eigen::AlignedBox2d& b) { return !hit && segment_touches_box(from, end, b); },
-      [&](int c) {
-        for (int i = ix.start[c]; i < ix.start[c + 1] && !hit; ++i) {
-          const int k = ix.items[i];
-          const Target& t = ix.targets[k];
-          if (k == ignore || !t.occludes()) continue;
-          if (std::find(tested, tested + ntested, k) != tested + ntested) continue;
-          if (ntested < 64) tested[ntested++] = k;
-          hit = t.type == TargetType::Plane ? detail::segments_intersect(from, end, t.a, t.b)
-                                            : detail::segment_within(from, end, t.a, t.radius);
-        }
-      });
+  ix.for_cells_along(from, end, [&](int c) {
+    for (int i = ix.start[c]; i < ix.start[c + 1] && !hit; ++i) {
+      const int k = ix.items[i];
+      const Target& t = ix.targets[k];
+      if (k == ignore || !t.occludes()) continue;
+      if (std::find(tested, tested + ntested, k) != tested + ntested) continue;
+      if (ntested < 64) tested[ntested++] = k;
+      hit = t.type == TargetType::Plane ? detail::segments_intersect(from, end, t.a, t.b)
+                                        : detail::segment_within(from, end, t.a, t.radius);
+    }
+    return hit;
+  });
   return hit;
 }
 

@@ -291,7 +291,7 @@ Intersections positions_at(const Echo& e1, const Face& f1, const Echo& e2, const
 
 int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                        const RelocationConfig& config, TrialPose out[2]) {
-  const double slack = config.range_tolerance, agree = std::cos(config.beta);
+  const double slack = config.range_tolerance;
   int n = 0;
   auto emit = [&](const Eigen::Vector2d& P, const Heading& H) { out[n++] = {P, H}; };
   if (f1.is_plane() && f2.is_plane()) {
@@ -322,6 +322,7 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
   }
   // Trial heading: the mean of the headings at which each sensor looks straight at its target;
   // they must agree within beta (Eq. 3.2 for both at one heading). Then P again at that heading.
+  const double agree = start.count > 0 ? std::cos(config.beta) : 1.0;
   for (int k = 0; k < start.count; ++k) {
     const Eigen::Vector2d P = start.p[k];
     const Heading h1 = heading_towards(e1, f1, P, start_heading[k]), h2 = heading_towards(e2, f2, P, start_heading[k]);

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "geometry/pose2.h"
+#include "geometry/predicates.h"
 #include "geometry/scene.h"
 
 namespace echoloc {
@@ -218,6 +219,54 @@ TEST(Occlusion, IgnoredTargetAndLastCentimetreDoNotOcclude) {
   EXPECT_TRUE(scene.occluded(V(5, 8), V(5, 2), 0));
   EXPECT_FALSE(scene.occluded(V(5, 8), V(5, 6), 1));
   EXPECT_FALSE(scene.occluded(V(5, 8), V(5, 6), 0));
+}
+
+// Scene::occluded walks the grid cells along the path only: it must agree exactly with the
+// exact predicates applied to every target, for paths in any direction (axis-aligned, within
+// a hair of vertical, from outside the map, ending on a wall).
+TEST(Occlusion, CellWalkAgreesWithEveryTargetTested) {
+  std::mt19937_64 rng(515);
+  std::uniform_real_distribution<double> coord(0, 40), len(0.2, 8), ang(-kPi, kPi), unit(0, 1);
+  std::vector<Target> targets;
+  for (int k = 0; k < 150; ++k) {
+    const V a(coord(rng), coord(rng));
+    const double t = ang(rng);
+    targets.push_back(Target::plane(a, a + len(rng) * V(std::cos(t), std::sin(t))));
+  }
+  for (int k = 0; k < 15; ++k) targets.push_back(Target::cylinder(V(coord(rng), coord(rng)), 0.1 + 0.5 * unit(rng)));
+  for (int k = 0; k < 15; ++k) targets.push_back(Target::corner(V(coord(rng), coord(rng))));
+  const Scene scene(targets);
+  const auto brute = [&](const V& from, const V& to, int ignore) {
+    const V d = to - from;
+    if (d.norm() <= 0.01) return false;
+    const V end = to - (0.01 / d.norm()) * d;
+    for (int k = 0; k < static_cast<int>(targets.size()); ++k) {
+      const Target& t = targets[k];
+      if (k == ignore || !t.occludes()) continue;
+      if (t.type == TargetType::Plane ? detail::segments_intersect(from, end, t.a, t.b)
+                                      : detail::segment_within(from, end, t.a, t.radius))
+        return true;
+    }
+    return false;
+  };
+  int blocked = 0, paths = 0;
+  for (int q = 0; q < 4000; ++q, ++paths) {
+    V from(coord(rng) * 1.2 - 4, coord(rng) * 1.2 - 4);
+    const double t = q % 4 == 0 ? kPi / 2 * (q % 16 / 4) : ang(rng);  // every 4th axis-aligned
+    V to = from + len(rng) * 1.5 * V(std::cos(t), std::sin(t));
+    if (q % 7 == 1) to = V(from.x() + 1e-9 * (unit(rng) - 0.5), to.y());  // a hair off vertical
+    if (q % 11 == 2) {  // ending on a wall
+      const Target& w = targets[q % 150];
+      to = w.a + unit(rng) * (w.b - w.a);
+    }
+    const int ignore = q % 3 == 0 ? q % static_cast<int>(targets.size()) : -1;
+    const bool expected = brute(from, to, ignore);
+    blocked += expected;
+    ASSERT_EQ(scene.occluded(from, to, ignore), expected) << "path " << q << " from " << from.transpose() << " to "
+                                                           << to.transpose();
+  }
+  EXPECT_GT(blocked, paths / 5);  // both outcomes well represented
+  EXPECT_LT(blocked, paths * 4 / 5);
 }
 
 // ---------------------------------------------------------------- corners and edges
