@@ -193,6 +193,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
   if (method != "search")
     return evaluate_baseline(method, mo.config(vm, log), relocator, map, log, ec, map_path, log_path, vm["json"].as<bool>(), ctx);
+  const double index_ms = prepare_search(relocator);
   std::vector<SegmentOutcome> outcomes;
   Progress progress(ctx.err, "evaluate", verbosity(vm), is_terminal(ctx.err));
   const auto report = [&](const SegmentOutcome& o, int done, int total) {
@@ -220,11 +221,13 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
     j["log"] = log_path;
     j["window"] = ec.window;
     j["stride"] = ec.stride;
+    j["index_build_ms"] = index_ms;
     ctx.out << j.dump() << "\n";
   } else {
     ctx.out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
                                  std::to_string(ec.stride) + ")",
-                             summary);
+                             summary)
+            << index_line(index_ms);
   }
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;

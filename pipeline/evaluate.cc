@@ -29,6 +29,12 @@ SegmentMethod search_method(const SegmentRelocator& relocator, const SonarLog& l
   return [&relocator, &log](int first, int last) { return relocator.relocate(observations(log, first, last)); };
 }
 
+double prepare_search(const SegmentRelocator& relocator) {
+  const auto t0 = std::chrono::steady_clock::now();
+  relocator.relocator().build_index();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                      const SegmentObserver& observer) {
   if (config.window < 1 || config.stride < 1) throw ConfigError("window and stride must be at least 1");
@@ -114,6 +120,12 @@ std::string summary_table(const std::string& title, const EvaluationSummary& s) 
   std::string out = buf;
   if (s.incomplete) out += "  incomplete (deadline)    " + std::to_string(s.incomplete) + "\n";
   return out;
+}
+
+std::string index_line(double index_ms) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "  pairing index            built in %.1f ms before the clock (per map)\n", index_ms);
+  return buf;
 }
 
 nlohmann::json summary_json(const EvaluationSummary& s, const std::vector<SegmentOutcome>& outcomes) {

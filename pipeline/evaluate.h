@@ -48,6 +48,12 @@ SegmentMethod search_method(const Relocator& relocator, const SonarLog& log);
 // Segment relocation (pipeline/segment_relocation.h): the local map for windows of frames.
 SegmentMethod search_method(const SegmentRelocator& relocator, const SonarLog& log);
 
+// Builds the search's per-map pairing index (Relocator::build_index) before any segment's
+// clock starts, as MCL's table is built before its clock: both are per-map precomputation,
+// reported beside the CPU time (index_build_ms, table_build_ms) rather than in it. Returns the
+// milliseconds it took.
+double prepare_search(const SegmentRelocator& relocator);
+
 // Called after each segment: its outcome, segments done so far and in all (progress reports).
 using SegmentObserver = std::function<void(const SegmentOutcome& outcome, int done, int total)>;
 
@@ -58,6 +64,8 @@ EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes);
 
 // A readable table, and the same figures as JSON (with the per-segment list).
 std::string summary_table(const std::string& title, const EvaluationSummary& s);
+// The line under the search's table that reports prepare_search()'s time.
+std::string index_line(double index_ms);
 nlohmann::json summary_json(const EvaluationSummary& s, const std::vector<SegmentOutcome>& outcomes);
 
 }  // namespace echoloc

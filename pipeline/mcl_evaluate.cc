@@ -35,7 +35,11 @@ int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, co
   filter.particle_updates = updates;
   filter.table_bytes = mcl.map().table_bytes();
   MethodRun search;
-  if (method == "both") search = run("search", search_method(relocator, log), log, ec, log_path);
+  if (method == "both") {
+    const double index_ms = prepare_search(relocator);
+    search = run("search", search_method(relocator, log), log, ec, log_path);
+    search.setup_ms = index_ms;
+  }
 
   const std::string title = map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
                             std::to_string(ec.stride) + ")";
@@ -46,6 +50,7 @@ int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, co
     if (method == "both") {
       j["method"] = "both";
       j["search"] = summary_json(search.summary, search.outcomes);
+      j["search"]["index_build_ms"] = search.setup_ms;
       j["mcl"] = m;
       j["cpu_ratio"] = search.summary.total_cpu_ms > 0 ? nlohmann::json(filter.summary.total_cpu_ms / search.summary.total_cpu_ms)
                                                        : nlohmann::json(nullptr);
@@ -54,7 +59,8 @@ int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, co
     }
     ctx.out << j.dump() << "\n";
   } else {
-    if (method == "both") ctx.out << summary_table(title + "  search (Algorithm 1)", search.summary) << "\n";
+    if (method == "both")
+      ctx.out << summary_table(title + "  search (Algorithm 1)", search.summary) << index_line(search.setup_ms) << "\n";
     ctx.out << summary_table(title + "  Monte Carlo localization", filter.summary) << mcl_details(filter, mcl_config.particles);
     if (method == "both") ctx.out << "\n" << comparison_table(search, filter);
   }

@@ -50,6 +50,9 @@ TEST(EvaluateMcl, BothPrintsTheSearchTheFilterAndTheirRatio) {
   EXPECT_EQ(j["mcl"]["segments"], 4);
   EXPECT_EQ(j["mcl"]["particles"], 1000);
   EXPECT_FALSE(j["search"].contains("method"));
+  // Per-map precomputation of both, beside their CPU time rather than in it.
+  EXPECT_GT(j["search"]["index_build_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["mcl"]["table_build_ms"].get<double>(), 0.0);
   EXPECT_NEAR(j["cpu_ratio"].get<double>(), j["mcl"]["total_cpu_ms"].get<double>() / j["search"]["total_cpu_ms"].get<double>(), 1e-9);
   const CliRun table = run(with(kMuseum, {"--method", "both", "--particles", "1000"}));
   ASSERT_EQ(table.code, 0) << table.err;
@@ -57,6 +60,7 @@ TEST(EvaluateMcl, BothPrintsTheSearchTheFilterAndTheirRatio) {
   EXPECT_NE(table.out.find("Monte Carlo localization"), std::string::npos);
   EXPECT_NE(table.out.find("CPU ratio (mcl / search)"), std::string::npos);
   EXPECT_NE(table.out.find("particle updates"), std::string::npos);
+  EXPECT_NE(table.out.find("pairing index            built in"), std::string::npos);
 }
 
 TEST(EvaluateMcl, DefaultMethodOutputHasNoMclKeys) {
@@ -67,6 +71,7 @@ TEST(EvaluateMcl, DefaultMethodOutputHasNoMclKeys) {
   EXPECT_FALSE(j.contains("method"));
   EXPECT_FALSE(j.contains("particles"));
   EXPECT_TRUE(j.contains("top1"));
+  EXPECT_GT(j["index_build_ms"].get<double>(), 0.0);  // the search's index, built before the clock
 }
 
 TEST(EvaluateMcl, BadMethodOrFilterOptionsAreUsageErrors) {
