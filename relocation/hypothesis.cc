@@ -156,7 +156,7 @@ void in_front_of_wall(const Echo& point, const Echo& wall, const RelocationConfi
 }  // namespace
 
 EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& config)
-    : e1(e1), e2(e2), spacing((e1.s - e2.s).norm()) {
+    : e1(e1), e2(e2), spacing((e1.s - e2.s).norm()), cos_beta(std::cos(config.beta)) {
   // Directions phi1 all round (the heading is free); phi2 within beta of phi1 + (a2 - a1),
   // the union over the headings at which both cones hold their targets.
   constexpr int kSamples = 360;
@@ -287,10 +287,9 @@ Intersections positions_at(const Echo& e1, const Face& f1, const Echo& e2, const
   return intersect(position_constraint(e1, f1, H.x(), H.y()), position_constraint(e2, f2, H.x(), H.y()), slack);
 }
 
-}  // namespace
-
-int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
-                       const RelocationConfig& config, TrialPose out[2]) {
+// generate_locations with cos(beta) given: the headings of the two returns must agree that well.
+int locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const RelocationConfig& config,
+              double agree, TrialPose out[2]) {
   const double slack = config.range_tolerance;
   int n = 0;
   auto emit = [&](const Eigen::Vector2d& P, const Heading& H) { out[n++] = {P, H}; };
@@ -322,7 +321,6 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
   }
   // Trial heading: the mean of the headings at which each sensor looks straight at its target;
   // they must agree within beta (Eq. 3.2 for both at one heading). Then P again at that heading.
-  const double agree = start.count > 0 ? std::cos(config.beta) : 1.0;
   for (int k = 0; k < start.count; ++k) {
     const Eigen::Vector2d P = start.p[k];
     const Heading h1 = heading_towards(e1, f1, P, start_heading[k]), h2 = heading_towards(e2, f2, P, start_heading[k]);
@@ -333,6 +331,18 @@ int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Fac
     emit((x.count == 2 && (x.p[1] - P).squaredNorm() < (x.p[0] - P).squaredNorm()) ? x.p[1] : x.p[0], H);
   }
   return n;
+}
+
+}  // namespace
+
+int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
+                       const RelocationConfig& config, TrialPose out[2]) {
+  return locations(e1, f1, e2, f2, config, std::cos(config.beta), out);
+}
+
+int generate_locations(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config,
+                       TrialPose out[2]) {
+  return locations(pair.e1, f1, pair.e2, f2, config, pair.cos_beta, out);
 }
 
 PlacedPose::PlacedPose(const Pose2& p) : P(p.x, p.y), c(std::cos(p.theta)), s(std::sin(p.theta)) {}

@@ -82,6 +82,7 @@ struct EchoPair {
   //   h = rho_wall + m(psi) . (s_wall - s_point) - rho_point cos(psi - phi),
   // in closed form. [0]: e1 heard the point, e2 the wall; [1]: the other way round.
   double wall_lo[2], wall_hi[2];
+  double cos_beta;  // cos(beta), for generate_locations
 };
 
 // The binary constraints for the pairings e1:f1, e2:f2 (section 3.2, step 1):
@@ -124,5 +125,8 @@ struct PlacedPose {
 // constraints that miss by up to r_e still give their closest-approach point.
 int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
                        const RelocationConfig& config, TrialPose out[2]);
+// The same for the pair's two returns, with what the pair prepared once.
+int generate_locations(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config,
+                       TrialPose out[2]);
 
 }  // namespace echoloc

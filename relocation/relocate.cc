@@ -381,7 +381,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
         if (r2 > clearance_[q] || !binary_constraints(pair, faces_[p], faces_[q], config_)) continue;
         ++stats.constraint_passed;
         TrialPose trials[2];
-        const int n = generate_locations(e1, faces_[p], e2, faces_[q], config_, trials);
+        const int n = generate_locations(pair, faces_[p], faces_[q], config_, trials);
         for (int t = 0; t < n; ++t) {
           ++stats.trial_poses;
           // Step 2: removal of infeasible trial positions.
