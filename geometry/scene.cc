@@ -1,11 +1,14 @@
 #include "geometry/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
+#include "geometry/distances.h"
 #include "geometry/junction.h"
 #include "geometry/predicates.h"
 
@@ -44,6 +47,49 @@ Eigen::AlignedBox2d target_box(const Target& t) {
   return box;
 }
 
+// Directions from a point target, by sector: kSectors equal steps of a pseudo-angle in [0, 4)
+// (monotone in the angle counter-clockwise from +x, no trigonometry: |y| / (|x| + |y|) in each
+// quadrant), so a query finds its sector with one division.
+constexpr int kSectors = 128;
+constexpr double kViewRadius = 16.0;  // metres: paths longer than this take the exact test
+
+double pseudo_angle(const Eigen::Vector2d& v) {
+  const double p = std::abs(v.y()) / (std::abs(v.x()) + std::abs(v.y()));
+  if (v.x() >= 0.0) return v.y() >= 0.0 ? p : 4.0 - p;
+  return v.y() >= 0.0 ? 2.0 - p : 2.0 + p;
+}
+// The sector of pseudo-angle t (any real: wrapped).
+int sector_at(double t) {
+  const int k = static_cast<int>(std::floor(t * (kSectors / 4.0)));
+  return ((k % kSectors) + kSectors) % kSectors;
+}
+int sector_of(const Eigen::Vector2d& v) { return sector_at(pseudo_angle(v)); }  // v non-zero
+// The unit direction at pseudo-angle t in [0, 4].
+Eigen::Vector2d direction_at(double t) {
+  const int q = std::min(3, static_cast<int>(t));
+  const double f = t - q;
+  const Eigen::Vector2d d = q == 0 ? Eigen::Vector2d(1 - f, f) : q == 1 ? Eigen::Vector2d(-f, 1 - f)
+                          : q == 2 ? Eigen::Vector2d(-(1 - f), -f) : Eigen::Vector2d(f, -(1 - f));
+  return d.normalized();
+}
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+// Where the ray from the origin along unit u crosses segment ab well inside its ends: the
+// distance, or infinity.
+double ray_hit(const Eigen::Vector2d& u, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double denom = cross(u, b - a);
+  if (std::abs(denom) < 1e-12) return std::numeric_limits<double>::infinity();
+  const double t = cross(a, b - a) / denom, s = -cross(u, a) / denom;
+  return t > 0.0 && s > 1e-9 && s < 1.0 - 1e-9 ? t : std::numeric_limits<double>::infinity();
+}
+float rounded_down(double x) {
+  const float f = static_cast<float>(x);
+  return f > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+float rounded_up(double x) {
+  const float f = static_cast<float>(x);
+  return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
 }  // namespace
 
 // A uniform grid over the targets' bounding box; each cell lists the targets touching it
@@ -56,6 +102,16 @@ struct Scene::Index {
   std::vector<int> start, items;
   int words_per_row = 1;
   std::vector<std::uint64_t> occupied;  // bit i % 64 of word (row j, i / 64): cell (i, j) holds a target
+  // What a point target (corner, edge) sees, by sector of the direction from it: no wall or
+  // cylinder comes nearer than clear[k] (a shorter path from the point is unoccluded), and a
+  // wall spans the whole sector nearer than blocked[k] (a longer path is occluded). An echo
+  // path of a point in between, and every other, takes the exact test. Conservative: rounded
+  // outwards.
+  struct PointView {
+    std::array<float, kSectors> clear, blocked;
+  };
+  std::vector<int> view_of;  // per target: its index in views, or -1
+  std::vector<PointView> views;
 
   int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - bounds.min().x()) / cell)), 0, nx - 1); }
   int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - bounds.min().y()) / cell)), 0, ny - 1); }
@@ -168,6 +224,91 @@ struct Scene::Index {
           occupied[static_cast<std::size_t>(j) * words_per_row + i / 64] |= std::uint64_t{1} << (i % 64);
   }
 
+  void build_views() {
+    view_of.assign(targets.size(), -1);
+    std::vector<int> near;
+    for (int k = 0; k < static_cast<int>(targets.size()); ++k) {
+      const Target& point = targets[k];
+      if (point.type != TargetType::Corner && point.type != TargetType::Edge) continue;
+      PointView view;
+      std::array<double, kSectors> clear, blocked;
+      clear.fill(kViewRadius);
+      blocked.fill(std::numeric_limits<double>::infinity());
+      // Lowers clear over the sectors from direction `from` counter-clockwise to `to`, each
+      // widened by a nano-unit of pseudo-angle against rounding.
+      const auto span = [](int first, int last) { return (last - first + kSectors) % kSectors + 1; };
+      const auto lower = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to, double d) {
+        const int first = sector_at(pseudo_angle(from) - 1e-9), last = sector_at(pseudo_angle(to) + 1e-9);
+        for (int i = 0, n = span(first, last); i < n; ++i) {
+          double& c = clear[(first + i) % kSectors];
+          c = std::min(c, d);
+        }
+      };
+      Eigen::AlignedBox2d box(point.a);
+      box.min().array() -= kViewRadius;
+      box.max().array() += kViewRadius;
+      near.clear();
+      for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
+                [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      for (int o : near) {
+        const Target& t = targets[o];
+        if (o == k || !t.occludes()) continue;
+        const Eigen::Vector2d a = t.a - point.a;
+        if (t.type == TargetType::Cylinder) {
+          const double d = a.norm();
+          if (d <= t.radius * (1 + 1e-9) + 1e-9) {
+            clear.fill(0.0);  // the point inside a pillar: the exact test for every path
+            continue;
+          }
+          if (d - t.radius >= kViewRadius) continue;
+          const double half = std::asin(std::min(1.0, t.radius / d)) + 1e-9;
+          const Eigen::Vector2d u = a / d;
+          const Eigen::Vector2d lo(std::cos(-half) * u.x() - std::sin(-half) * u.y(), std::sin(-half) * u.x() + std::cos(-half) * u.y());
+          const Eigen::Vector2d hi(std::cos(half) * u.x() - std::sin(half) * u.y(), std::sin(half) * u.x() + std::cos(half) * u.y());
+          lower(lo, hi, d - t.radius);
+          continue;
+        }
+        const Eigen::Vector2d b = t.b - point.a;
+        const double d = point_segment_distance(Eigen::Vector2d::Zero(), a, b);
+        if (d >= kViewRadius) continue;
+        const double na = a.norm(), nb = b.norm(), turn = cross(a, b);
+        if (na <= 1e-9 || nb <= 1e-9) {  // a wall from the point: it blocks its own direction only
+          const Eigen::Vector2d& away = na <= 1e-9 ? b : a;
+          if (away.norm() > 1e-9) lower(away, away, 0.0);
+          continue;
+        }
+        if (std::abs(turn) <= 1e-12 * na * nb) {  // in line with the point: its two directions
+          lower(a, a, d);
+          lower(b, b, d);
+          continue;
+        }
+        const bool ccw = turn > 0.0;
+        lower(ccw ? a : b, ccw ? b : a, d);
+        const int first = sector_of(ccw ? a : b), last = sector_of(ccw ? b : a);
+        // The sectors both of whose edges cross the wall well inside its ends, if it is clear
+        // of the last centimetre the exact test leaves out: the wall spans the sector, and a
+        // path through it longer than the farther crossing crosses the wall (the crossing
+        // distance is convex in the angle, so its largest value is at an edge).
+        if (d < 0.02) continue;
+        for (int i = 0, n = span(first, last); i < n; ++i) {
+          const int s = (first + i) % kSectors;
+          const double h0 = ray_hit(direction_at(4.0 * s / kSectors), a, b);
+          const double h1 = ray_hit(direction_at(4.0 * (s + 1) / kSectors), a, b);
+          const double h = std::max(h0, h1);
+          if (std::isfinite(h)) blocked[s] = std::min(blocked[s], h * (1 + 1e-9) + 1e-9);
+        }
+      }
+      for (int j = 0; j < kSectors; ++j) {
+        view.clear[j] = rounded_down(clear[j] * (1 - 1e-9) - 1e-9);
+        view.blocked[j] = rounded_up(blocked[j]);
+      }
+      view_of[k] = static_cast<int>(views.size());
+      views.push_back(view);
+    }
+  }
+
   // Derives the free wedge of a point target from the planes meeting at it (geometry/junction.h).
   void derive_wedge(Target& t) const {
     std::vector<int> near;
@@ -195,6 +336,7 @@ Scene::Scene(std::vector<Target> targets) {
   index->build();
   for (Target& t : index->targets)
     if (t.is_point() && t.wedge.empty()) index->derive_wedge(t);
+  index->build_views();
   index_ = std::move(index);
 }
 
@@ -214,6 +356,15 @@ Prediction Scene::predict(const Pose2& sensor, int target, const SonarModel& mod
 
 bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int ignore) const {
   const Index& ix = *index_;
+  // A point target's own echo: its view decides most paths without a walk.
+  if (ignore >= 0 && ix.view_of[ignore] >= 0 && to == ix.targets[ignore].a && from != to) {
+    const Index::PointView& view = ix.views[ix.view_of[ignore]];
+    const Eigen::Vector2d v = from - to;
+    const int k = sector_of(v);
+    const double r2 = v.squaredNorm(), clear = view.clear[k], blocked = view.blocked[k];
+    if (r2 < clear * clear) return false;
+    if (r2 > blocked * blocked) return true;
+  }
   const Eigen::Vector2d d = to - from;
   const double len = d.norm();
   if (len <= kEchoClearance) return false;

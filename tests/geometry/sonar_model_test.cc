@@ -235,6 +235,13 @@ TEST(Occlusion, CellWalkAgreesWithEveryTargetTested) {
   }
   for (int k = 0; k < 15; ++k) targets.push_back(Target::cylinder(V(coord(rng), coord(rng)), 0.1 + 0.5 * unit(rng)));
   for (int k = 0; k < 15; ++k) targets.push_back(Target::corner(V(coord(rng), coord(rng))));
+  // Points where walls meet or pass: at a wall's end, inside one, and just off one.
+  for (int k = 0; k < 15; ++k) {
+    const Target& w = targets[k];
+    targets.push_back(Target::corner(w.a));
+    targets.push_back(Target::edge(w.a + 0.5 * (w.b - w.a)));
+    targets.push_back(Target::edge(w.a + 0.3 * (w.b - w.a) + 1e-7 * V(-(w.b - w.a).y(), (w.b - w.a).x())));
+  }
   const Scene scene(targets);
   const auto brute = [&](const V& from, const V& to, int ignore) {
     const V d = to - from;
@@ -267,6 +274,27 @@ TEST(Occlusion, CellWalkAgreesWithEveryTargetTested) {
   }
   EXPECT_GT(blocked, paths / 5);  // both outcomes well represented
   EXPECT_LT(blocked, paths * 4 / 5);
+  // A point target's own echo (the view that decides most of them without a walk): from
+  // anywhere, and along the walls that meet at it.
+  std::vector<int> points;
+  for (int k = 0; k < static_cast<int>(targets.size()); ++k)
+    if (targets[k].is_point()) points.push_back(k);
+  int point_blocked = 0, point_paths = 0;
+  for (int q = 0; q < 20000; ++q, ++point_paths) {
+    const int k = points[q % points.size()];
+    const V p = targets[k].a;
+    V from = p + len(rng) * 2.5 * V(std::cos(ang(rng)), std::sin(ang(rng)));
+    if (q % 9 == 0) {  // along a wall through or near the point
+      const Target& w = targets[q % 15];
+      from = p + unit(rng) * 20.0 * (w.b - w.a).normalized() * (q % 2 ? 1.0 : -1.0);
+    }
+    const bool expected = brute(from, p, k);
+    point_blocked += expected;
+    ASSERT_EQ(scene.occluded(from, p, k), expected) << "point " << k << " at " << p.transpose() << " from "
+                                                     << from.transpose();
+  }
+  EXPECT_GT(point_blocked, point_paths / 5);
+  EXPECT_LT(point_blocked, point_paths * 4 / 5);
 }
 
 // ---------------------------------------------------------------- corners and edges
