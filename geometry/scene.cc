@@ -234,11 +234,12 @@ struct Scene::Index {
       std::array<double, kSectors> clear, blocked;
       clear.fill(kViewRadius);
       blocked.fill(std::numeric_limits<double>::infinity());
-      // Lowers clear over the sectors from direction `from` counter-clockwise to `to`, each
-      // widened by a nano-unit of pseudo-angle against rounding.
+      // Lowers clear over the sectors from direction `from` counter-clockwise to `to`, widened
+      // by a micro-unit of pseudo-angle (a microradian or so) against rounding and against
+      // walls passing within a hair of the point.
       const auto span = [](int first, int last) { return (last - first + kSectors) % kSectors + 1; };
       const auto lower = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to, double d) {
-        const int first = sector_at(pseudo_angle(from) - 1e-9), last = sector_at(pseudo_angle(to) + 1e-9);
+        const int first = sector_at(pseudo_angle(from) - 1e-6), last = sector_at(pseudo_angle(to) + 1e-6);
         for (int i = 0, n = span(first, last); i < n; ++i) {
           double& c = clear[(first + i) % kSectors];
           c = std::min(c, d);
@@ -264,10 +265,7 @@ struct Scene::Index {
           }
           if (d - t.radius >= kViewRadius) continue;
           const double half = std::asin(std::min(1.0, t.radius / d)) + 1e-9;
-          const Eigen::Vector2d u = a / d;
-          const Eigen::Vector2d lo(std::cos(-half) * u.x() - std::sin(-half) * u.y(), std::sin(-half) * u.x() + std::cos(-half) * u.y());
-          const Eigen::Vector2d hi(std::cos(half) * u.x() - std::sin(half) * u.y(), std::sin(half) * u.x() + std::cos(half) * u.y());
-          lower(lo, hi, d - t.radius);
+          lower(Eigen::Rotation2Dd(-half) * a, Eigen::Rotation2Dd(half) * a, d - t.radius);
           continue;
         }
         const Eigen::Vector2d b = t.b - point.a;
@@ -369,8 +367,6 @@ bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int
   const double len = d.norm();
   if (len <= kEchoClearance) return false;
   const Eigen::Vector2d end = to - (kEchoClearance / len) * d;
-  Eigen::AlignedBox2d box(from);
-  box.extend(end);
   bool hit = false;
   int tested[64];
   int ntested = 0;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -33,6 +34,10 @@ class RayGrid {
   RayGrid(const std::vector<Ray>& rays, double cell) : cell_(cell) {
     for (int k = 0; k < int(rays.size()); ++k) cells_[key(rays[k].s)].push_back(k);
   }
+  // The cell holding s: every place in one cell has the same near rays.
+  long long key(const Eigen::Vector2d& s) const {
+    return pack(std::llround(std::floor(s.x() / cell_)), std::llround(std::floor(s.y() / cell_)));
+  }
   template <typename F>
   void near(const Eigen::Vector2d& s, F&& visit) const {
     const long long ix = std::llround(std::floor(s.x() / cell_)), iy = std::llround(std::floor(s.y() / cell_));
@@ -46,9 +51,6 @@ class RayGrid {
 
  private:
   static long long pack(long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); }
-  long long key(const Eigen::Vector2d& s) const {
-    return pack(std::llround(std::floor(s.x() / cell_)), std::llround(std::floor(s.y() / cell_)));
-  }
   double cell_;
   std::unordered_map<long long, std::vector<int>> cells_;
 };
@@ -56,7 +58,7 @@ class RayGrid {
 class Builder {
  public:
   Builder(std::span<const Observation> observations, const LocalMapConfig& config)
-      : config_(config), cos_half_(std::cos(0.5 * config.beta)) {
+      : config_(config), cos_half_(std::cos(0.5 * config.beta)), cos_beta_(std::cos(config.beta)) {
     for (int k = 0; k < int(observations.size()); ++k) {
       const Observation& o = observations[k];
       if (!(o.range > 0.0) || !(o.range <= config.max_range) || !o.sensor.finite()) continue;
@@ -70,7 +72,7 @@ class Builder {
       index_.push_back(k);
       sector_.push_back(BySector::sector_of(std::atan2(r.u.y(), r.u.x())));
     }
-    assigned_.assign(rays_.size(), false);
+    assigned_.assign(rays_.size(), 0);
     std::vector<int> all(rays_.size());
     for (int k = 0; k < int(rays_.size()); ++k) all[k] = k;
     all_by_sector_.assign(all, sector_);
@@ -128,11 +130,15 @@ class Builder {
   void hypothesise(const RayGrid& grid) {
     std::vector<int> near;
     BySector near_by_sector;
+    std::optional<long long> near_cell;  // the cell `near` was gathered for: a frame's rays share one
     for (int i = 0; i < int(rays_.size()); ++i) {
       const Ray& a = rays_[i];
-      near.clear();
-      grid.near(a.s, [&](int k) { near.push_back(k); });
-      near_by_sector.assign(near, sector_);
+      if (const long long cell = grid.key(a.s); cell != near_cell) {
+        near_cell = cell;
+        near.clear();
+        grid.near(a.s, [&](int k) { near.push_back(k); });
+        near_by_sector.assign(near, sector_);
+      }
       for (int j : near) {
         if (j <= i) continue;
         const Ray& b = rays_[j];
@@ -142,7 +148,9 @@ class Builder {
         // Both cones must hold the target: their axes differ by at most beta, plus the angle
         // the baseline subtends at the target (points).
         const double spread = config_.beta + baseline / std::min(a.range, b.range);
-        if (spread < std::numbers::pi && a.u.dot(b.u) < std::cos(spread)) continue;
+        // (cos(spread) <= cos(beta): only axes further apart than beta need it.)
+        if (const double dot = a.u.dot(b.u); dot < cos_beta_ && spread < std::numbers::pi && dot < std::cos(spread))
+          continue;
         Line lines[2];
         for (int t = 0, n = common_tangents(a, b, lines); t < n; ++t) {
           Hypothesis h;
@@ -366,7 +374,7 @@ class Builder {
 
   void keep(LocalFeature f, const std::vector<int>& support) {
     for (int k : support) {
-      assigned_[k] = true;
+      assigned_[k] = 1;
       f.support.push_back(index_[k]);
     }
     std::sort(f.support.begin(), f.support.end());
@@ -379,11 +387,12 @@ class Builder {
 
   const LocalMapConfig& config_;
   const double cos_half_;
+  const double cos_beta_;
   std::vector<Ray> rays_;
   std::vector<int> index_;   // ray -> observation
   std::vector<int> sector_;  // ray -> the sector its axis points into (BySector)
   BySector all_by_sector_;
-  std::vector<bool> assigned_;
+  std::vector<char> assigned_;  // per ray (char, not bool: read in the support loops)
   std::vector<Hypothesis> hypotheses_;
   std::priority_queue<std::pair<int, int>> queue_;  // (votes, hypothesis); ties: later first
   LocalMap map_;
