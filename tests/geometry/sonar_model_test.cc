@@ -27,6 +27,18 @@ std::vector<Target> polygon(const std::vector<V>& v) {
   return walls;
 }
 
+// `count` walls at random places in [0, extent)^2, random directions and lengths in [lo, hi).
+std::vector<Target> random_walls(std::mt19937_64& rng, int count, double extent, double lo, double hi) {
+  std::uniform_real_distribution<double> coord(0, extent), len(lo, hi), ang(-kPi, kPi);
+  std::vector<Target> walls;
+  for (int k = 0; k < count; ++k) {
+    const V a(coord(rng), coord(rng));
+    const double t = ang(rng);
+    walls.push_back(Target::plane(a, a + len(rng) * V(std::cos(t), std::sin(t))));
+  }
+  return walls;
+}
+
 // A sensor at p looking straight at the reflection point of target t.
 Pose2 looking_at(const V& p, const Target& t) {
   const Prediction g = target_geometry(p, t);
@@ -221,18 +233,14 @@ TEST(Occlusion, IgnoredTargetAndLastCentimetreDoNotOcclude) {
   EXPECT_FALSE(scene.occluded(V(5, 8), V(5, 6), 0));
 }
 
-// Scene::occluded walks the grid cells along the path only: it must agree exactly with the
-// exact predicates applied to every target, for paths in any direction (axis-aligned, within
-// a hair of vertical, from outside the map, ending on a wall).
+// Scene::occluded walks the grid cells along the path only, and decides most of a corner's or
+// edge's own echoes by the point's view: it must agree exactly with the exact predicates
+// applied to every target, for paths in any direction (axis-aligned, within a hair of
+// vertical, from outside the map, ending on a wall; from a point along a wall through it).
 TEST(Occlusion, CellWalkAgreesWithEveryTargetTested) {
   std::mt19937_64 rng(515);
   std::uniform_real_distribution<double> coord(0, 40), len(0.2, 8), ang(-kPi, kPi), unit(0, 1);
-  std::vector<Target> targets;
-  for (int k = 0; k < 150; ++k) {
-    const V a(coord(rng), coord(rng));
-    const double t = ang(rng);
-    targets.push_back(Target::plane(a, a + len(rng) * V(std::cos(t), std::sin(t))));
-  }
+  std::vector<Target> targets = random_walls(rng, 150, 40, 0.2, 8);
   for (int k = 0; k < 15; ++k) targets.push_back(Target::cylinder(V(coord(rng), coord(rng)), 0.1 + 0.5 * unit(rng)));
   for (int k = 0; k < 15; ++k) targets.push_back(Target::corner(V(coord(rng), coord(rng))));
   // Points where walls meet or pass: at a wall's end, inside one, and just off one.
@@ -401,13 +409,8 @@ bool touches(const Target& t, const Eigen::AlignedBox2d& box) {
 
 TEST(SceneQuery, SupersetOfTargetsTouchingABox) {
   std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> coord(0, 60), len(0.2, 6), ang(-kPi, kPi), size(0.05, 8);
-  std::vector<Target> targets;
-  for (int k = 0; k < 200; ++k) {
-    const V a(coord(rng), coord(rng));
-    const double t = ang(rng);
-    targets.push_back(Target::plane(a, a + len(rng) * V(std::cos(t), std::sin(t))));
-  }
+  std::uniform_real_distribution<double> coord(0, 60), size(0.05, 8);
+  std::vector<Target> targets = random_walls(rng, 200, 60, 0.2, 6);
   for (int k = 0; k < 10; ++k) targets.push_back(Target::cylinder(V(coord(rng), coord(rng)), 0.3));
   for (int k = 0; k < 10; ++k) targets.push_back(Target::corner(V(coord(rng), coord(rng))));
   const Scene scene(targets);
@@ -441,13 +444,8 @@ TEST(SceneQuery, SupersetOfTargetsTouchingABox) {
 // distance from the centre within [r0, r1] (sampled along each target).
 TEST(SceneQuery, RingKeepsTargetsAtItsDistances) {
   std::mt19937_64 rng(77);
-  std::uniform_real_distribution<double> coord(0, 60), len(0.2, 6), ang(-kPi, kPi), radius(0, 12), width(0, 0.5);
-  std::vector<Target> targets;
-  for (int k = 0; k < 200; ++k) {
-    const V a(coord(rng), coord(rng));
-    const double t = ang(rng);
-    targets.push_back(Target::plane(a, a + len(rng) * V(std::cos(t), std::sin(t))));
-  }
+  std::uniform_real_distribution<double> coord(0, 60), radius(0, 12), width(0, 0.5);
+  std::vector<Target> targets = random_walls(rng, 200, 60, 0.2, 6);
   for (int k = 0; k < 20; ++k) targets.push_back(Target::corner(V(coord(rng), coord(rng))));
   const Scene scene(targets);
   std::size_t in_box = 0, in_ring = 0, hits = 0;
