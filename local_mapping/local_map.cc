@@ -7,6 +7,7 @@
 #include <optional>
 #include <queue>
 #include <unordered_map>
+#include <utility>
 
 #include "local_mapping/fusion.h"
 
@@ -36,11 +37,12 @@ class RayGrid {
   }
   // The cell holding s: every place in one cell has the same near rays.
   long long key(const Eigen::Vector2d& s) const {
-    return pack(std::llround(std::floor(s.x() / cell_)), std::llround(std::floor(s.y() / cell_)));
+    const auto [ix, iy] = cell_of(s);
+    return pack(ix, iy);
   }
   template <typename F>
   void near(const Eigen::Vector2d& s, F&& visit) const {
-    const long long ix = std::llround(std::floor(s.x() / cell_)), iy = std::llround(std::floor(s.y() / cell_));
+    const auto [ix, iy] = cell_of(s);
     for (long long dx = -1; dx <= 1; ++dx)
       for (long long dy = -1; dy <= 1; ++dy) {
         const auto it = cells_.find(pack(ix + dx, iy + dy));
@@ -50,6 +52,9 @@ class RayGrid {
   }
 
  private:
+  std::pair<long long, long long> cell_of(const Eigen::Vector2d& s) const {
+    return {std::llround(std::floor(s.x() / cell_)), std::llround(std::floor(s.y() / cell_))};
+  }
   static long long pack(long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); }
   double cell_;
   std::unordered_map<long long, std::vector<int>> cells_;

@@ -111,10 +111,10 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   const std::vector<Heard> heard = heard_by_local_map(local, observations.size());
   const auto add_scan = [&](const std::vector<int>& frame, std::optional<int> delta, int generators, bool by_kind) {
     std::vector<Observation> returns;
-    std::vector<Heard> kinds;
+    std::vector<Heard> kinds;  // only for a search by kind
     for (int k : frame) {
       returns.push_back(observations[k]);
-      kinds.push_back(heard[k]);
+      if (by_kind) kinds.push_back(heard[k]);
     }
     Relocator::TreeOptions options;
     options.until = until;

@@ -166,9 +166,9 @@ TEST(SegmentRelocation, ALastFramesSearchFromSixGeneratorsFindsTheSamePlaceWithF
 TEST(SegmentRelocation, AFramesSearchByWhatTheLocalMapHeardSparesPairings) {
   // The corridor drive at 10 frames, every 100th: where the local map fused at least 60 % of
   // a frame's returns (scan_by_kind), the frame's search first pairs each return only with
-  // faces of its kind, and the frame's full search is paid only where that leaves
-  // too little explained. Every window ends as right as with the full search alone, from 30 %
-  // fewer pairings.
+  // faces of its kind, and the frame's full search is paid only where that leaves too little
+  // explained. Every window ends as right as with the full search alone, from 30 % fewer
+  // pairings.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   SegmentConfig never;
   never.scan_by_kind = 2.0;
