@@ -119,6 +119,44 @@ GlobalIndex::GlobalIndex(std::vector<Item> items, double pair_radius, double min
     : items_(std::move(items)) {
   build_grid(near, min_cell);
   build_pairs(pair_radius, min_crossing_angle);
+  build_point_mask(near);
+}
+
+void GlobalIndex::build_point_mask(double near) {
+  Eigen::AlignedBox2d bounds;
+  for (const Item& it : items_)
+    if (!it.plane()) bounds.extend(it.a);
+  if (bounds.isEmpty()) return;  // no points: no bit is ever set
+  const double reach = near + 1e-6;  // a micrometre against rounding in the cell of a query
+  bounds.min().array() -= reach;
+  bounds.max().array() += reach;
+  const Eigen::Vector2d size = bounds.sizes();
+  // Cells a third of `near` wide, coarser if that would take more than 2^26 bits (8 MB).
+  constexpr double kMaxBits = double(1 << 26);
+  mask_cell_ = std::max({near / 3.0, std::sqrt(size.x() * size.y() / kMaxBits), size.x() / 16384.0,
+                         size.y() / 16384.0});
+  mask_origin_ = bounds.min();
+  mask_nx_ = int(size.x() / mask_cell_) + 1;
+  mask_ny_ = int(size.y() / mask_cell_) + 1;
+  mask_per_metre_ = 1.0 / mask_cell_;  // a query's cell may differ by rounding: the micrometre
+  mask_size_ = {double(mask_nx_), double(mask_ny_)};
+  mask_.assign((std::size_t(mask_nx_) * std::size_t(mask_ny_) + 63) / 64, 0);
+  for (const Item& it : items_) {
+    if (it.plane()) continue;
+    const Eigen::Array2d lo = (it.a.array() - reach - mask_origin_.array()) / mask_cell_;
+    const Eigen::Array2d hi = (it.a.array() + reach - mask_origin_.array()) / mask_cell_;
+    for (int iy = std::max(0, int(lo.y())); iy <= std::min(mask_ny_ - 1, int(hi.y())); ++iy) {
+      for (int ix = std::max(0, int(lo.x())); ix <= std::min(mask_nx_ - 1, int(hi.x())); ++ix) {
+        // The cell, if its box comes within reach of the point.
+        const Eigen::Vector2d cell_lo = mask_origin_ + mask_cell_ * Eigen::Vector2d(ix, iy);
+        const Eigen::Vector2d gap =
+            (cell_lo - it.a).cwiseMax(it.a - (cell_lo.array() + mask_cell_).matrix()).cwiseMax(0.0);
+        if (gap.squaredNorm() > reach * reach) continue;
+        const std::size_t k = std::size_t(iy) * std::size_t(mask_nx_) + std::size_t(ix);
+        mask_[k >> 6] |= std::uint64_t(1) << (k & 63);
+      }
+    }
+  }
 }
 
 void GlobalIndex::build_grid(double near, double min_cell) {
@@ -184,8 +222,9 @@ bool GlobalIndex::cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo,
     hi = {-1, -1};
     return false;
   }
-  lo = {std::max(0, int(std::floor(l.x()))), std::max(0, int(std::floor(l.y())))};
-  hi = {std::min(nx_ - 1, int(std::floor(h.x()))), std::min(ny_ - 1, int(std::floor(h.y())))};
+  // Truncation is the floor here: negatives clamp to 0 and values beyond the grid to its end.
+  lo = {l.x() < 0.0 ? 0 : int(l.x()), l.y() < 0.0 ? 0 : int(l.y())};
+  hi = {h.x() >= nx_ ? nx_ - 1 : int(h.x()), h.y() >= ny_ ? ny_ - 1 : int(h.y())};
   return true;
 }
 
@@ -256,21 +295,23 @@ unsigned Matcher::next_stamp() {
   return stamp_;
 }
 
-void Matcher::candidates_of(int local, const Item& moved) {
+void Matcher::point_candidates(int local, const Item& item, const Eigen::Vector2d& p) {
+  // One cell holds every global item within tolerance (type and radius do not move).
   const auto& globals = global_.items();
-  if (!moved.plane()) {  // one cell holds every global item within tolerance
-    const double tol2 = tolerances_.position * tolerances_.position;
-    for (int g : global_.near_points(moved.a)) {
-      const Item& global = globals[g];
-      if (!compatible(moved, global, tolerances_)) continue;
-      const double d2 = (moved.a - global.a).squaredNorm();
-      if (d2 <= tol2) candidates_.push_back({std::sqrt(d2), local, g});
-    }
-    return;
+  const double tol2 = tolerances_.position * tolerances_.position;
+  for (int g : global_.near_points(p)) {
+    const Item& global = globals[g];
+    if (!compatible(item, global, tolerances_)) continue;
+    const double d2 = (p - global.a).squaredNorm();
+    if (d2 <= tol2) candidates_.push_back({std::sqrt(d2), local, g});
   }
+}
+
+void Matcher::plane_candidates(int local, const Item& moved) {
   // A matching global plane comes near the local segment: within tolerance, plus what the
   // angle tolerance allows at the segment's ends, plus the overlap slack. The cells of the
   // segment's box widened by that (a superset).
+  const auto& globals = global_.items();
   const double margin = tolerances_.position + 0.5 * moved.length * tolerances_.sin_angle;
   Eigen::AlignedBox2d box(moved.a.cwiseMin(moved.b), moved.a.cwiseMax(moved.b));
   box.min().array() -= margin;
@@ -294,18 +335,14 @@ std::vector<Match> Matcher::match(const Rigid& pose, int needed) {
   candidates_.clear();
   const int n = int(local_.size());
   int misses = 0;
-  Item moved;
   for (int l : order_) {
     const std::size_t before = candidates_.size();
     const Item& item = local_[l];
     if (item.plane()) {
-      moved = transformed(item, pose);
-    } else {  // only the position moves
-      moved.type = item.type;
-      moved.radius = item.radius;
-      moved.a = pose.apply(item.a);
+      plane_candidates(l, transformed(item, pose));
+    } else if (const Eigen::Vector2d p = pose.apply(item.a); global_.point_near(p)) {
+      point_candidates(l, item, p);  // (most points at a wrong pose end at the bitmap)
     }
-    candidates_of(l, moved);
     if (candidates_.size() == before && n - ++misses < needed) return {};
   }
   // One-to-one, nearest first.

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -126,7 +127,10 @@ struct GlobalPair {
 //   pair_key(p, q).key, so the pairs meeting a local pair's distance constraint are one
 //   binary search away (plane pairs crossing at less than `min_crossing_angle` are left out);
 // - a grid storing every item in each cell that comes within `near` of it, so one cell holds
-//   all candidates within `near` of any point inside it.
+//   all candidates within `near` of any point inside it;
+// - a bitmap of fine cells (near / 3 wide, fewer for huge maps) marking those within `near` of
+//   some point item (corner, edge, cylinder): most local points tried at a wrong pose land in
+//   an unmarked cell, one bit read instead of a grid cell's points.
 class GlobalIndex {
  public:
   GlobalIndex(std::vector<Item> items, double pair_radius, double min_crossing_angle, double near,
@@ -148,10 +152,19 @@ class GlobalIndex {
     if (!(f.x() >= 0.0 && f.y() >= 0.0 && f.x() < nx_ && f.y() < ny_)) return {};
     return items(int(f.y()) * nx_ + int(f.x()), cell_start_, cell_planes_, 0);
   }
+  // False only if no point item lies within `near` of p (exact: every fine cell within near,
+  // plus a micrometre for rounding, of a point item is marked).
+  bool point_near(const Eigen::Vector2d& p) const {
+    const Eigen::Array2d f = (p - mask_origin_).array() * mask_per_metre_;
+    if (!(f.x() >= 0.0 && f.y() >= 0.0 && f.x() < mask_size_.x() && f.y() < mask_size_.y())) return false;
+    const std::size_t k = std::size_t(int(f.y())) * std::size_t(mask_nx_) + std::size_t(int(f.x()));
+    return (mask_[k >> 6] >> (k & 63)) & 1u;
+  }
 
  private:
   void build_grid(double near, double min_cell);
   void build_pairs(double radius, double min_crossing_angle);
+  void build_point_mask(double near);
 
   std::vector<Item> items_;
   // Grid in compressed rows: cell k holds cell_items_[cell_start_[k] .. cell_start_[k + 1]).
@@ -165,6 +178,12 @@ class GlobalIndex {
     return {cell_items_.data() + first[k], std::size_t(last[k + end_offset] - first[k])};
   }
   std::array<std::vector<GlobalPair>, 16> tables_;
+  // The point bitmap, row-major, one bit per fine cell.
+  Eigen::Vector2d mask_origin_ = Eigen::Vector2d::Zero();
+  double mask_cell_ = 1.0, mask_per_metre_ = 1.0;
+  int mask_nx_ = 0, mask_ny_ = 0;
+  Eigen::Array2d mask_size_ = Eigen::Array2d::Zero();  // (mask_nx_, mask_ny_)
+  std::vector<std::uint64_t> mask_;
 };
 
 // Step 3: match every local feature at a pose. Holds scratch space, so one per thread.
@@ -178,7 +197,9 @@ class Matcher {
   std::vector<Match> match(const Rigid& pose, int needed);
 
  private:
-  void candidates_of(int local, const Item& moved);
+  // Candidates for local item `local`: a point (item) at p, or a plane already moved.
+  void point_candidates(int local, const Item& item, const Eigen::Vector2d& p);
+  void plane_candidates(int local, const Item& moved);
   unsigned next_stamp();
 
   const GlobalIndex& global_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "geometry/errors.h"
+#include "relocation/align_features.h"
 #include "relocation/align_refine.h"
 #include "relocation/stacked_cost.h"
 #include "support/jacobians.h"
@@ -27,6 +29,65 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 bool near_pose(const Pose2& a, const Pose2& b, double metres, double radians) {
   return std::hypot(a.x - b.x, a.y - b.y) <= metres &&
          std::abs(wrap_angle(a.theta - b.theta)) <= radians;
+}
+
+// ------------------------------------------------------------- the global index's bitmap
+
+// The point bitmap is exact: wherever a global point lies within `near` of a query (at any
+// distance up to a hair inside it), point_near says so; and it is selective: far from every
+// point it says no. Maps of a few metres and of 40 km (coarser cells, the bitmap's cap).
+TEST(AlignIndex, ThePointBitmapNeverHidesAPointWithinTolerance) {
+  std::mt19937 rng(11);
+  for (const double extent : {6.0, 40000.0}) {
+    std::uniform_real_distribution<double> u(0.0, extent), unit(-1.0, 1.0), angle(-3.2, 3.2);
+    const double near = 0.15;
+    std::vector<alignment::Item> items;
+    for (int k = 0; k < 60; ++k) {
+      alignment::Item it;
+      it.type = std::array{TargetType::Corner, TargetType::Edge, TargetType::Cylinder, TargetType::Plane}[k % 4];
+      it.a = it.b = Vector2d(u(rng), u(rng));
+      it.radius = it.type == TargetType::Cylinder ? 0.2 : 0.0;
+      if (it.plane()) {
+        it.b = it.a + Vector2d(1.0, 0.5);
+        it.length = (it.b - it.a).norm();
+        it.dir = (it.b - it.a) / it.length;
+      }
+      items.push_back(it);
+    }
+    const alignment::GlobalIndex index(items, 5.0, 15.0 * kDeg, near, 1.0);
+    const auto within = [&](const Vector2d& q) {
+      return std::any_of(items.begin(), items.end(),
+                         [&](const alignment::Item& it) { return !it.plane() && (q - it.a).norm() <= near; });
+    };
+    int queries = 0, said_no = 0, far = 0;
+    for (const alignment::Item& it : items) {
+      if (it.plane()) continue;
+      for (int k = 0; k < 2000; ++k) {
+        // Up to a hair inside the tolerance, in any direction, and now and then axis-aligned.
+        const double a = k % 8 == 0 ? (k / 8 % 4) * std::numbers::pi / 2 : angle(rng);
+        const double r = near * (k % 3 == 0 ? 1.0 - 1e-12 : std::abs(unit(rng)));
+        const Vector2d q = it.a + r * Vector2d(std::cos(a), std::sin(a));
+        ++queries;
+        if (within(q)) {
+          EXPECT_TRUE(index.point_near(q)) << "extent " << extent << " query " << q.transpose();
+        }
+      }
+    }
+    for (int k = 0; k < 20000; ++k) {
+      const Vector2d q(u(rng), u(rng));
+      const bool point = within(q), said = index.point_near(q);
+      if (point) {
+        EXPECT_TRUE(said);
+      }
+      far += !point;
+      said_no += !said;
+    }
+    EXPECT_GT(queries, 0);
+    if (extent < 100.0) {
+      EXPECT_GT(said_no, far / 2) << "a bitmap that says yes everywhere hides nothing";
+    }
+    EXPECT_FALSE(index.point_near(Vector2d(-1e6, 0.0)));  // outside the map
+  }
 }
 
 // ------------------------------------------------------------------ (a) cost functions
