@@ -12,14 +12,16 @@ int common_tangents(const Ray& a, const Ray& b, Line out[2]) {
   const double length = d.norm();
   const double dr = b.range - a.range;
   if (!(length > 0.0) || std::abs(dr) > length) return 0;
-  // n . d = R_b - R_a: the normal makes the angle acos(dr / |d|) with d, on either side.
-  const double alpha = std::atan2(d.y(), d.x()), spread = std::acos(dr / length);
+  // n . d = R_b - R_a: the normal makes the angle acos(dr / |d|) with d, on either side: d's
+  // direction turned by that angle's cosine and sine (no trigonometry).
+  const double cos_spread = dr / length, sin_spread = std::sqrt(std::max(0.0, 1.0 - cos_spread * cos_spread));
+  const Eigen::Vector2d u = d / length;
   for (int k = 0; k < 2; ++k) {
-    const double phi = alpha + (k == 0 ? spread : -spread);
-    out[k].n = {std::cos(phi), std::sin(phi)};
+    const double s = k == 0 ? sin_spread : -sin_spread;
+    out[k].n = {u.x() * cos_spread - u.y() * s, u.y() * cos_spread + u.x() * s};
     out[k].c = out[k].n.dot(a.s) + a.range;
   }
-  return spread > 0.0 ? 2 : 1;
+  return cos_spread < 1.0 ? 2 : 1;
 }
 
 int common_points(const Ray& a, const Ray& b, Eigen::Vector2d out[2]) {
