@@ -113,8 +113,10 @@ struct Scene::Index {
   std::vector<int> view_of;  // per target: its index in views, or -1
   std::vector<PointView> views;
 
-  int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - bounds.min().x()) / cell)), 0, nx - 1); }
-  int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - bounds.min().y()) / cell)), 0, ny - 1); }
+  int ix(double x) const { return clamped_cell((x - bounds.min().x()) / cell, nx); }
+  int iy(double y) const { return clamped_cell((y - bounds.min().y()) / cell, ny); }
+  // floor(f) clamped to [0, n) (NaN: 0): in range, truncation is the floor, and cheaper.
+  static int clamped_cell(double f, int n) { return !(f >= 0.0) ? 0 : f >= n ? n - 1 : static_cast<int>(f); }
   Eigen::AlignedBox2d cell_box(int i, int j) const {
     const Eigen::Vector2d lo = bounds.min() + cell * Eigen::Vector2d(i, j);
     return {lo, lo + Eigen::Vector2d::Constant(cell)};

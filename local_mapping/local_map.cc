@@ -40,14 +40,14 @@ class RayGrid {
     const auto [ix, iy] = cell_of(s);
     return pack(ix, iy);
   }
+  // The rays of the 3 x 3 cells around s's, cell by cell, each cell's in ray order.
   template <typename F>
-  void near(const Eigen::Vector2d& s, F&& visit) const {
+  void near_cells(const Eigen::Vector2d& s, F&& visit_cell) const {
     const auto [ix, iy] = cell_of(s);
     for (long long dx = -1; dx <= 1; ++dx)
       for (long long dy = -1; dy <= 1; ++dy) {
         const auto it = cells_.find(pack(ix + dx, iy + dy));
-        if (it != cells_.end())
-          for (int k : it->second) visit(k);
+        if (it != cells_.end()) visit_cell(it->second);
       }
   }
 
@@ -63,7 +63,10 @@ class RayGrid {
 class Builder {
  public:
   Builder(std::span<const Observation> observations, const LocalMapConfig& config)
-      : config_(config), cos_half_(std::cos(0.5 * config.beta)), cos_beta_(std::cos(config.beta)) {
+      : config_(config),
+        cos_half_(std::cos(0.5 * config.beta)),
+        cos_beta_(std::cos(config.beta)),
+        near_reach_(2.0 * std::numbers::sqrt2 * config.max_pair_baseline * (1.0 + 1e-9)) {
     for (int k = 0; k < int(observations.size()); ++k) {
       const Observation& o = observations[k];
       if (!(o.range > 0.0) || !(o.range <= config.max_range) || !o.sensor.finite()) continue;
@@ -134,44 +137,55 @@ class Builder {
   // Hypotheses from pairs of nearby rays, each voted for by the rays near the pair.
   void hypothesise(const RayGrid& grid) {
     std::vector<int> near;
+    std::vector<std::size_t> ends;  // where each cell's run of `near` ends (each run ascending)
     BySector near_by_sector;
     std::optional<long long> near_cell;  // the cell `near` was gathered for: a frame's rays share one
     for (int i = 0; i < int(rays_.size()); ++i) {
-      const Ray& a = rays_[i];
-      if (const long long cell = grid.key(a.s); cell != near_cell) {
+      if (const long long cell = grid.key(rays_[i].s); cell != near_cell) {
         near_cell = cell;
         near.clear();
-        grid.near(a.s, [&](int k) { near.push_back(k); });
+        ends.clear();
+        grid.near_cells(rays_[i].s, [&](const std::vector<int>& rays) {
+          near.insert(near.end(), rays.begin(), rays.end());
+          ends.push_back(near.size());
+        });
         near_by_sector.assign(near, sector_);
       }
-      for (int j : near) {
-        if (j <= i) continue;
-        const Ray& b = rays_[j];
-        const double baseline = (a.s - b.s).norm();
-        if (baseline < config_.min_pair_baseline || baseline > config_.max_pair_baseline) continue;
-        if (std::abs(a.range - b.range) > baseline + a.tolerance + b.tolerance) continue;
-        // Both cones must hold the target: their axes differ by at most beta, plus the angle
-        // the baseline subtends at the target (points).
-        const double spread = config_.beta + baseline / std::min(a.range, b.range);
-        // (cos(spread) <= cos(beta): only axes further apart than beta need it.)
-        if (const double dot = a.u.dot(b.u); dot < cos_beta_ && spread < std::numbers::pi && dot < std::cos(spread))
-          continue;
-        Line lines[2];
-        for (int t = 0, n = common_tangents(a, b, lines); t < n; ++t) {
-          Hypothesis h;
-          h.pair = {i, j};
-          h.line = lines[t];
-          if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near, near_by_sector);
-        }
-        Eigen::Vector2d points[2];
-        for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
-          Hypothesis h;
-          h.pair = {i, j};
-          h.plane = false;
-          h.p = points[t];
-          if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near, near_by_sector);
-        }
+      // The pairs (i, j > i), in `near` order: each run from its first ray after i.
+      for (std::size_t run = 0, begin = 0; run < ends.size(); begin = ends[run++]) {
+        const auto end = near.begin() + static_cast<std::ptrdiff_t>(ends[run]);
+        for (auto j = std::upper_bound(near.begin() + static_cast<std::ptrdiff_t>(begin), end, i); j != end; ++j)
+          hypothesise(i, *j, near, near_by_sector);
       }
+    }
+  }
+
+  // The lines and points the rays i and j may both have heard, each voted for by the rays near.
+  void hypothesise(int i, int j, const std::vector<int>& near, const BySector& near_by_sector) {
+    const Ray& a = rays_[i];
+    const Ray& b = rays_[j];
+    const double baseline = (a.s - b.s).norm();
+    if (baseline < config_.min_pair_baseline || baseline > config_.max_pair_baseline) return;
+    if (std::abs(a.range - b.range) > baseline + a.tolerance + b.tolerance) return;
+    // Both cones must hold the target: their axes differ by at most beta, plus the angle the
+    // baseline subtends at the target (points).
+    const double spread = config_.beta + baseline / std::min(a.range, b.range);
+    // (cos(spread) <= cos(beta): only axes further apart than beta need it.)
+    if (const double dot = a.u.dot(b.u); dot < cos_beta_ && spread < std::numbers::pi && dot < std::cos(spread)) return;
+    Line lines[2];
+    for (int t = 0, n = common_tangents(a, b, lines); t < n; ++t) {
+      Hypothesis h;
+      h.pair = {i, j};
+      h.line = lines[t];
+      if (line_in_cone(h.line, a, cos_half_) && line_in_cone(h.line, b, cos_half_)) vote(h, near, near_by_sector);
+    }
+    Eigen::Vector2d points[2];
+    for (int t = 0, n = common_points(a, b, points); t < n; ++t) {
+      Hypothesis h;
+      h.pair = {i, j};
+      h.plane = false;
+      h.p = points[t];
+      if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near, near_by_sector);
     }
   }
 
@@ -180,6 +194,13 @@ class Builder {
     int votes = 0;
     if (h.plane)
       near_by_sector.near_axis(h.line.n, config_.beta, [&](int k) { votes += fusion::agrees(h.line, rays_[k], cos_half_); });
+    else if (const Eigen::Vector2d to = h.p - rays_[h.pair[0]].s; to.norm() > near_reach_)
+      // The near rays' sensors lie within near_reach_ of the pair's first, so the direction
+      // from any of them to the point is within asin(near_reach_ / |to|) of `to`: only axes
+      // within beta/2 of that can hold the point in their cone.
+      near_by_sector.near_axis(to, config_.beta + 2.0 * std::asin(near_reach_ / to.norm()), [&](int k) {
+        votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
+      });
     else
       for (int k : near) votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
     if (votes < config_.min_support) return;
@@ -393,6 +414,9 @@ class Builder {
   const LocalMapConfig& config_;
   const double cos_half_;
   const double cos_beta_;
+  // How far apart a ray's sensor and those of its near rays can be (the 3 x 3 grid cells of
+  // max_pair_baseline around it), a little more for rounding.
+  const double near_reach_;
   std::vector<Ray> rays_;
   std::vector<int> index_;   // ray -> observation
   std::vector<int> sector_;  // ray -> the sector its axis points into (BySector)
