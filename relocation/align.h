@@ -39,7 +39,8 @@
 // binary-searches the window its constraint allows, so the pairs scanned are those of similar
 // geometry, not n^2; the tables are built through a uniform grid. A second use of the grid:
 // every feature is stored in each cell within position_tolerance of it, so matching a point is
-// one cell lookup.
+// one cell lookup; and a bitmap of cells a third of the tolerance wide marks where a global
+// point lies within it, so a local point that misses (most, at a wrong pose) is one bit read.
 //
 // A local feature matches a global one at a pose when the types are compatible (corner-corner,
 // edge-edge, cylinder-cylinder with similar radii, plane-plane) and: points within
