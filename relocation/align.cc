@@ -306,7 +306,7 @@ class Search {
           ++result_.stats.constraint_passed;
           result_.stats.trial_poses += count;
           for (int k = 0; k < count; ++k) {
-            if (feasible(poses[k], li, gp, lj, gq)) test_hypothesis(poses[k]);
+            if (feasible(poses[k], li, gp, lj, gq)) test_hypothesis(poses[k], {i, j});
           }
         }
       }
@@ -322,11 +322,12 @@ class Search {
     return true;
   }
 
-  // Steps 3 and 4: match, refine if K >= N, keep and prune by N and Delta.
+  // Steps 3 and 4: match, refine if K >= N, keep and prune by N and Delta. `pair`: the local
+  // features that generated the pose (they match there: step 2).
   // A hypothesis that moves no local feature by more than half the position tolerance from an
   // already refined pose would match the same features and refine to the same pose: it takes
   // that outcome without matching again (its residuals there are below noise + tol / 2 < tol).
-  void test_hypothesis(const Rigid& pose) {
+  void test_hypothesis(const Rigid& pose, std::array<int, 2> pair) {
     const double half_tol = 0.5 * config_.position_tolerance;
     for (const auto& [refined_pose, refined] : refined_list_) {
       // The centre's displacement is a lower bound: a cheap rejection first.
@@ -338,7 +339,7 @@ class Search {
         return;
       }
     }
-    const std::vector<Match> matched = matcher_.match(pose, solutions_.needed());
+    const std::vector<Match> matched = matcher_.match(pose, solutions_.needed(), pair);
     if (int(matched.size()) < solutions_.needed()) return;
     solutions_.add(refine_least_squares(pose.pose(), matched));
   }

@@ -222,9 +222,9 @@ bool GlobalIndex::cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo,
     hi = {-1, -1};
     return false;
   }
-  // Truncation is the floor here: negatives clamp to 0 and values beyond the grid to its end.
-  lo = {l.x() < 0.0 ? 0 : int(l.x()), l.y() < 0.0 ? 0 : int(l.y())};
-  hi = {h.x() >= nx_ ? nx_ - 1 : int(h.x()), h.y() >= ny_ ? ny_ - 1 : int(h.y())};
+  // Truncation is the floor here: negatives (and NaN) clamp to 0, beyond the grid to its end.
+  lo = {!(l.x() >= 0.0) ? 0 : int(l.x()), !(l.y() >= 0.0) ? 0 : int(l.y())};
+  hi = {!(h.x() < nx_) ? nx_ - 1 : int(h.x()), !(h.y() < ny_) ? ny_ - 1 : int(h.y())};
   return true;
 }
 
@@ -331,11 +331,11 @@ void Matcher::plane_candidates(int local, const Item& moved) {
   }
 }
 
-std::vector<Match> Matcher::match(const Rigid& pose, int needed) {
+std::vector<Match> Matcher::match(const Rigid& pose, int needed, std::array<int, 2> known) {
   candidates_.clear();
   const int n = int(local_.size());
   int misses = 0;
-  for (int l : order_) {
+  const auto gather = [&](int l) {  // false: a miss
     const std::size_t before = candidates_.size();
     const Item& item = local_[l];
     if (item.plane()) {
@@ -343,11 +343,16 @@ std::vector<Match> Matcher::match(const Rigid& pose, int needed) {
     } else if (const Eigen::Vector2d p = pose.apply(item.a); global_.point_near(p)) {
       point_candidates(l, item, p);  // (most points at a wrong pose end at the bitmap)
     }
-    if (candidates_.size() == before && n - ++misses < needed) return {};
-  }
-  // One-to-one, nearest first.
+    return candidates_.size() > before;
+  };
+  for (int l : order_)
+    if (l != known[0] && l != known[1] && !gather(l) && n - ++misses < needed) return {};
+  for (int l : known)
+    if (l >= 0 && !gather(l) && n - ++misses < needed) return {};
+  // One-to-one, nearest first (the order gathered does not matter).
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& u, const Candidate& v) {
-    return u.score < v.score || (u.score == v.score && u.local < v.local);
+    if (u.score != v.score) return u.score < v.score;
+    return u.local != v.local ? u.local < v.local : u.global < v.global;
   });
   const unsigned stamp = next_stamp();
   std::vector<Match> assignment;

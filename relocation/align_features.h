@@ -194,7 +194,9 @@ class Matcher {
   // The one-to-one assignment at `pose`, nearest candidates first, sorted by local index, with
   // residual = match_score. Returns an empty assignment as soon as fewer than `needed` local
   // features can still find a candidate (the early exit that keeps wrong hypotheses cheap).
-  std::vector<Match> match(const Rigid& pose, int needed);
+  // `known` (-1: none): local features known to match at `pose` (the pair that generated it),
+  // tried last, so that a wrong pose's misses come first.
+  std::vector<Match> match(const Rigid& pose, int needed, std::array<int, 2> known = {-1, -1});
 
  private:
   // Candidates for local item `local`: a point (item) at p, or a plane already moved.
