@@ -192,17 +192,17 @@ class Builder {
   // The rays near the pair agreeing with h (this loop is most of the local map's time).
   void vote(const Hypothesis& h, const std::vector<int>& near, const BySector& near_by_sector) {
     int votes = 0;
-    if (h.plane)
+    const auto point_votes = [&](int k) { votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius); };
+    if (h.plane) {
       near_by_sector.near_axis(h.line.n, config_.beta, [&](int k) { votes += fusion::agrees(h.line, rays_[k], cos_half_); });
-    else if (const Eigen::Vector2d to = h.p - rays_[h.pair[0]].s; to.norm() > near_reach_)
+    } else if (const Eigen::Vector2d to = h.p - rays_[h.pair[0]].s; to.norm() > near_reach_) {
       // The near rays' sensors lie within near_reach_ of the pair's first, so the direction
       // from any of them to the point is within asin(near_reach_ / |to|) of `to`: only axes
       // within beta/2 of that can hold the point in their cone.
-      near_by_sector.near_axis(to, config_.beta + 2.0 * std::asin(near_reach_ / to.norm()), [&](int k) {
-        votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
-      });
-    else
-      for (int k : near) votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius);
+      near_by_sector.near_axis(to, config_.beta + 2.0 * std::asin(near_reach_ / to.norm()), point_votes);
+    } else {
+      for (int k : near) point_votes(k);
+    }
     if (votes < config_.min_support) return;
     queue_.push({votes, int(hypotheses_.size())});
     hypotheses_.push_back(h);

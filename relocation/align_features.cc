@@ -133,24 +133,24 @@ void GlobalIndex::build_point_mask(double near) {
   const Eigen::Vector2d size = bounds.sizes();
   // Cells a third of `near` wide, coarser if that would take more than 2^26 bits (8 MB).
   constexpr double kMaxBits = double(1 << 26);
-  mask_cell_ = std::max({near / 3.0, std::sqrt(size.x() * size.y() / kMaxBits), size.x() / 16384.0,
-                         size.y() / 16384.0});
+  const double cell = std::max({near / 3.0, std::sqrt(size.x() * size.y() / kMaxBits), size.x() / 16384.0,
+                                 size.y() / 16384.0});
   mask_origin_ = bounds.min();
-  mask_nx_ = int(size.x() / mask_cell_) + 1;
-  mask_ny_ = int(size.y() / mask_cell_) + 1;
-  mask_per_metre_ = 1.0 / mask_cell_;  // a query's cell may differ by rounding: the micrometre
-  mask_size_ = {double(mask_nx_), double(mask_ny_)};
-  mask_.assign((std::size_t(mask_nx_) * std::size_t(mask_ny_) + 63) / 64, 0);
+  mask_nx_ = int(size.x() / cell) + 1;
+  const int ny = int(size.y() / cell) + 1;
+  mask_per_metre_ = 1.0 / cell;  // a query's cell may differ by rounding: the micrometre
+  mask_size_ = {double(mask_nx_), double(ny)};
+  mask_.assign((std::size_t(mask_nx_) * std::size_t(ny) + 63) / 64, 0);
   for (const Item& it : items_) {
     if (it.plane()) continue;
-    const Eigen::Array2d lo = (it.a.array() - reach - mask_origin_.array()) / mask_cell_;
-    const Eigen::Array2d hi = (it.a.array() + reach - mask_origin_.array()) / mask_cell_;
-    for (int iy = std::max(0, int(lo.y())); iy <= std::min(mask_ny_ - 1, int(hi.y())); ++iy) {
+    const Eigen::Array2d lo = (it.a.array() - reach - mask_origin_.array()) / cell;
+    const Eigen::Array2d hi = (it.a.array() + reach - mask_origin_.array()) / cell;
+    for (int iy = std::max(0, int(lo.y())); iy <= std::min(ny - 1, int(hi.y())); ++iy) {
       for (int ix = std::max(0, int(lo.x())); ix <= std::min(mask_nx_ - 1, int(hi.x())); ++ix) {
         // The cell, if its box comes within reach of the point.
-        const Eigen::Vector2d cell_lo = mask_origin_ + mask_cell_ * Eigen::Vector2d(ix, iy);
+        const Eigen::Vector2d cell_lo = mask_origin_ + cell * Eigen::Vector2d(ix, iy);
         const Eigen::Vector2d gap =
-            (cell_lo - it.a).cwiseMax(it.a - (cell_lo.array() + mask_cell_).matrix()).cwiseMax(0.0);
+            (cell_lo - it.a).cwiseMax(it.a - (cell_lo.array() + cell).matrix()).cwiseMax(0.0);
         if (gap.squaredNorm() > reach * reach) continue;
         const std::size_t k = std::size_t(iy) * std::size_t(mask_nx_) + std::size_t(ix);
         mask_[k >> 6] |= std::uint64_t(1) << (k & 63);

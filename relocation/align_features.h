@@ -180,9 +180,9 @@ class GlobalIndex {
   std::array<std::vector<GlobalPair>, 16> tables_;
   // The point bitmap, row-major, one bit per fine cell.
   Eigen::Vector2d mask_origin_ = Eigen::Vector2d::Zero();
-  double mask_cell_ = 1.0, mask_per_metre_ = 1.0;
-  int mask_nx_ = 0, mask_ny_ = 0;
-  Eigen::Array2d mask_size_ = Eigen::Array2d::Zero();  // (mask_nx_, mask_ny_)
+  double mask_per_metre_ = 1.0;  // 1 / the cell's width
+  int mask_nx_ = 0;              // cells per row
+  Eigen::Array2d mask_size_ = Eigen::Array2d::Zero();  // cells per row and per column, as doubles
   std::vector<std::uint64_t> mask_;
 };
 
