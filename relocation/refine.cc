@@ -40,14 +40,15 @@ bool RangeCost::operator()(const PoseAt<T>& pose, T* residual) const {
 }
 
 BearingCost::BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma)
-    : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(bearing_sigma), cone_sigma_(cone_sigma) {}
+    : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(bearing_sigma), cone_sigma_(cone_sigma),
+      plane_bearing_(t.plane ? std::atan2(-t.n.y(), -t.n.x()) : 0.0) {}
 
 template <class T>
 bool BearingCost::operator()(const PoseAt<T>& pose, T* residual) const {
   using std::atan2;
   T p[2];
   pose.apply(e_.s, p);  // the sensor
-  const T theta_t = t_.plane ? T(std::atan2(-t_.n.y(), -t_.n.x())) : atan2(t_.q.y() - p[1], t_.q.x() - p[0]);
+  const T theta_t = t_.plane ? T(plane_bearing_) : atan2(t_.q.y() - p[1], t_.q.x() - p[0]);
   const T off = wrapped(pose.theta + e_.heading - theta_t);
   const T excess = (off < T(0) ? -off : off) - half_;
   residual[0] = off / bearing_sigma_;

@@ -69,6 +69,7 @@ struct BearingCost {
   Echo e_;
   ResidualTarget t_;
   double half_, bearing_sigma_, cone_sigma_;
+  double plane_bearing_;  // a plane's theta_t: along -n from anywhere, so found once
 };
 
 struct Refined {
