@@ -99,7 +99,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   std::vector<Pose2> poses;
   const LocalMap local = build_local_map(observations, segment_.local_map);
   if (local.features.size() >= 2) {
-    const RelocationResult aligned = aligner_.align(local.feature_map());
+    const RelocationResult aligned = aligner_.align(local.feature_map(), until);
     for (const Solution& s : aligned.solutions) poses.push_back(s.pose);
     tally(aligned);
   }

@@ -14,6 +14,7 @@
 #include "relocation/align_features.h"
 #include "relocation/align_refine.h"
 #include "relocation/cluster.h"
+#include "relocation/deadline.h"
 
 namespace echoloc {
 
@@ -227,11 +228,9 @@ class Search {
   // solutions survive (those with K >= the final N), only the deadline's cut and which of
   // near-identical hypotheses is refined. Or (spare_features >= 0) Algorithm 1's pigeonhole
   // bound: pairs among the first n - N + 2 + spares local features, as N rises.
-  void run(std::chrono::steady_clock::time_point start) {
+  void run(std::chrono::steady_clock::time_point until) {
     const auto expired = [&] {
-      if (config_.deadline_ms > 0.0 &&
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() >
-              config_.deadline_ms)
+      if (until != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() > until)
         result_.complete = false;
       return !result_.complete;
     };
@@ -457,9 +456,9 @@ GlobalIndex make_index(std::vector<Item> global, double reach, const AlignConfig
 }
 
 RelocationResult run(const GlobalIndex& index, const std::vector<Item>& local, const AlignConfig& config,
-                     std::chrono::steady_clock::time_point start) {
+                     std::chrono::steady_clock::time_point until) {
   Search search(index, local, config);
-  search.run(start);
+  search.run(until);
   return search.finish();
 }
 
@@ -480,7 +479,8 @@ RelocationResult align(const FeatureMap& global, const FeatureMap& local,
   }
   const double reach = std::min(local_box.diagonal().norm(), config.max_pair_distance) +
                        2.0 * config.position_tolerance;
-  return run(make_index(std::move(global_items), reach, config), local_items, config, start);
+  return run(make_index(std::move(global_items), reach, config), local_items, config,
+             deadline_after(start, config.deadline_ms));
 }
 
 Aligner::Aligner(const FeatureMap& global, const AlignConfig& config)
@@ -491,9 +491,9 @@ Aligner::Aligner(const FeatureMap& global, const AlignConfig& config)
 Aligner::~Aligner() = default;
 Aligner::Aligner(Aligner&&) noexcept = default;
 
-RelocationResult Aligner::align(const FeatureMap& local) const {
-  const auto start = std::chrono::steady_clock::now();
-  return run(*index_, checked_items(local, "local"), config_, start);
+RelocationResult Aligner::align(const FeatureMap& local, std::chrono::steady_clock::time_point until) const {
+  until = std::min(until, deadline_after(std::chrono::steady_clock::now(), config_.deadline_ms));
+  return run(*index_, checked_items(local, "local"), config_, until);
 }
 
 }  // namespace echoloc

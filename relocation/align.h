@@ -59,6 +59,7 @@
 // that refinement, and one that moves no local feature more than position_tolerance / 2 from an
 // already refined pose takes that pose's outcome (its matches there would be the same). Both
 // still count in the solution's cluster_size.
+#include <chrono>
 #include <memory>
 
 #include "maps/feature_map.h"
@@ -140,8 +141,11 @@ class Aligner {
   ~Aligner();
   Aligner(Aligner&&) noexcept;
 
-  // As align(global, local, config). Throws InputError for an empty or degenerate local map.
-  RelocationResult align(const FeatureMap& local) const;
+  // As align(global, local, config), stopping at `until` too (a caller's own deadline, e.g. one
+  // segment's) if that comes before config().deadline_ms. Throws InputError for an empty or
+  // degenerate local map.
+  RelocationResult align(const FeatureMap& local,
+                         std::chrono::steady_clock::time_point until = std::chrono::steady_clock::time_point::max()) const;
   const AlignConfig& config() const { return config_; }
 
  private:

@@ -18,6 +18,7 @@
 
 #include "geometry/errors.h"
 #include "relocation/cluster.h"
+#include "relocation/deadline.h"
 #include "relocation/matching.h"
 #include "relocation/refine.h"
 
@@ -204,10 +205,7 @@ const Relocator::Neighbours& Relocator::neighbours(int f) const {
 }
 
 Relocator::Clock::time_point Relocator::deadline(Clock::time_point start) const {
-  if (config_.deadline_ms <= 0.0) return Clock::time_point::max();
-  // Capped at a year, so the sum cannot overflow the clock's representation.
-  const std::chrono::duration<double, std::milli> ms(std::min(config_.deadline_ms, 3.6e6 * 24 * 365));
-  return start + std::chrono::duration_cast<Clock::duration>(ms);
+  return deadline_after(start, config_.deadline_ms);
 }
 
 void Relocator::build_index() const {

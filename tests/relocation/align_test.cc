@@ -471,6 +471,25 @@ TEST(Align, AnExpiredDeadlineMarksTheResultIncomplete) {
   EXPECT_FALSE(result.complete);
 }
 
+// A caller's own deadline (a segment's) stops an Aligner too, and only a passed one does.
+TEST(Align, AnAlignerStopsAtItsCallersDeadline) {
+  const FeatureMap global = corridor();
+  std::mt19937 rng(5);
+  const Trial trial = cut_local_map(global, rng);
+  const Aligner aligner(global);
+  const RelocationResult unbounded = aligner.align(trial.local);
+  EXPECT_TRUE(unbounded.complete);
+  ASSERT_FALSE(unbounded.solutions.empty());
+  const auto now = std::chrono::steady_clock::now();
+  const RelocationResult late = aligner.align(trial.local, now - std::chrono::milliseconds(1));
+  EXPECT_FALSE(late.complete);
+  EXPECT_TRUE(late.solutions.empty()) << "stopped before its first pair";
+  const RelocationResult ample = aligner.align(trial.local, now + std::chrono::hours(1));
+  EXPECT_TRUE(ample.complete);
+  ASSERT_EQ(ample.solutions.size(), unbounded.solutions.size());
+  EXPECT_EQ(ample.solutions.front().pose.x, unbounded.solutions.front().pose.x);
+}
+
 // ------------------------------------------------------------------------ (e) bad input
 
 TEST(Align, InvalidConfigsThrowConfigError) {
