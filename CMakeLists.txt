@@ -38,14 +38,19 @@ if(ECHOLOC_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# One static library per folder; dependencies point down only:
-# pipeline -> relocation, local_mapping -> data -> maps -> geometry
+# One static library per folder; dependencies point down only (README, Layout):
+# cli -> report -> evaluation -> pipeline, baselines/mcl -> relocation, local_mapping -> data
+#     -> maps -> geometry
 add_subdirectory(geometry)
 add_subdirectory(maps)
 add_subdirectory(data)
 add_subdirectory(relocation)
 add_subdirectory(local_mapping)
 add_subdirectory(pipeline)
+add_subdirectory(baselines/mcl)
+add_subdirectory(evaluation)
+add_subdirectory(report)
+add_subdirectory(cli)
 
 if(ECHOLOC_BUILD_TESTS)
   enable_testing()

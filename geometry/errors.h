@@ -1,6 +1,6 @@
 #pragma once
 // Typed errors shared by every Echoloc library. Libraries throw, never print or exit; the CLI
-// (pipeline/) turns any of these into a one-line message and a non-zero exit status.
+// (cli/) turns any of these into a one-line message and a non-zero exit status.
 #include <stdexcept>
 #include <string>
 

@@ -1,4 +1,4 @@
-// The Monte Carlo localization baseline (relocation/mcl.h): what its expected-range table costs
+// The Monte Carlo localization baseline (baselines/mcl/mcl.h): what its expected-range table costs
 // per map (build_ms, table_MiB), and how fast the filter runs: each iteration is MCL over a
 // 10-frame window of the shipped drive with `particles` particles (default MclConfig otherwise);
 // items_per_second is particle updates (one motion sample and one 24-sonar weighting) per second.
@@ -9,7 +9,7 @@
 #include <map>
 
 #include "bench_support.h"
-#include "relocation/mcl.h"
+#include "baselines/mcl/mcl.h"
 
 namespace echoloc {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "geometry/errors.h"
 #include "maps/feature_map.h"
-#include "pipeline/evaluate.h"
+#include "evaluation/evaluate.h"
 #include "pipeline/segment_relocation.h"
 #include "support/datasets.h"
 #include "support/identical.h"

@@ -11,7 +11,7 @@
 
 #include "data/observations.h"
 #include "maps/feature_map.h"
-#include "pipeline/evaluate.h"
+#include "evaluation/evaluate.h"
 
 namespace echoloc {
 namespace {

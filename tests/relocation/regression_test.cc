@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "maps/feature_map.h"
-#include "pipeline/evaluate.h"
+#include "evaluation/evaluate.h"
 #include "support/datasets.h"
 
 namespace echoloc {

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "pipeline/cli.h"
+#include "cli/cli.h"
 
 namespace echoloc::testing {
 

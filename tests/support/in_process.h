@@ -1,5 +1,5 @@
 #pragma once
-// `echoloc args...` run inside the test process (pipeline/cli.h's run_cli), output captured:
+// `echoloc args...` run inside the test process (cli/cli.h's run_cli), output captured:
 // faster than a subprocess where the exit path itself is not under test.
 #include <string>
 #include <vector>

@@ -1,0 +1,294 @@
+#include "cli/cli.h"
+#include "cli/command.h"
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "geometry/errors.h"
+#include "maps/derive.h"
+#include "maps/environments.h"
+#include "maps/feature_map.h"
+#include "maps/json_support.h"
+#include "evaluation/evaluate.h"
+#include "cli/mcl_options.h"
+#include "cli/options.h"
+#include "cli/progress.h"
+#include "report/report.h"
+#include "pipeline/result_json.h"
+#include "relocation/align.h"
+#include "relocation/relocate.h"
+
+namespace echoloc {
+namespace po = boost::program_options;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+int relocate(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  po::options_description desc("echoloc relocate");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
+      ("frame", po::value<int>(), "relocate from the single scan of frame K")
+      ("frames", po::value<std::string>(), "A:B: relocate from frames A..B with their odometry (pose at B)");
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc relocate --map M --log L (--frame K | --frames A:B) [options]", desc, args, vm, ctx)) return 0;
+  if (vm.count("frame") == vm.count("frames")) throw UsageError("give exactly one of --frame K or --frames A:B");
+  const FeatureMap map = read_map(required(vm, "map"));
+  const SonarLog log = read_log(required(vm, "log"));
+  const FrameRange range = vm.count("frame") ? FrameRange{vm["frame"].as<int>(), vm["frame"].as<int>()}
+                                             : parse_frames(vm["frames"].as<std::string>());
+  if (range.first < 0) throw UsageError("--frame must be zero or more");
+  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
+  const std::vector<Observation> obs = observations(log, range.first, range.last);
+  const auto started = Clock::now();
+  const RelocationResult result = relocator.relocate(obs);
+  ctx.out << result_json(range.first, range.last, result, ms_since(started), map, obs).dump() << "\n";
+  if (!ctx.out.flush()) throw InputError("-: write failed");
+  return 0;
+}
+
+int batch(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  po::options_description desc("echoloc batch");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
+      ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
+      ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
+      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+  desc.add(progress_options());
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx)) return 0;
+  const int window = vm["window"].as<int>(), stride = vm["stride"].as<int>();
+  if (window < 1) throw UsageError("--window must be at least 1");
+  if (stride < 1) throw UsageError("--stride must be at least 1");
+  const FeatureMap map = read_map(required(vm, "map"));
+  const SonarLog log = read_log(required(vm, "log"));
+  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
+  const int frames = static_cast<int>(log.frames.size());
+  if (window > frames) throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
+  const std::string out_path = vm["out"].as<std::string>();
+  std::ofstream file;
+  if (out_path != "-") {
+    file.open(out_path);
+    if (!file) throw InputError(out_path + ": cannot open for writing");
+  }
+  std::ostream& out = out_path == "-" ? ctx.out : file;
+  Progress progress(ctx.err, "batch", verbosity(vm), is_terminal(ctx.err));
+  const int segments = (frames - window) / stride + 1;
+  for (int last = window - 1, done = 0; last < frames; last = last < frames - stride ? last + stride : frames) {
+    const int first = last - window + 1;
+    const std::vector<Observation> obs = observations(log, first, last);
+    const auto started = Clock::now();
+    const RelocationResult result = relocator.relocate(obs);
+    const double ms = ms_since(started);
+    out << result_json(first, last, result, ms, map, obs).dump() << "\n";
+    progress.step(++done, segments, "frames " + std::to_string(first) + ".." + std::to_string(last) + ": " +
+                                        std::to_string(result.solutions.size()) + " solutions, " + std::to_string(std::lround(ms)) + " ms");
+  }
+  progress.finish();
+  out.flush();
+  if (!out) throw InputError(out_path + ": write failed");
+  return 0;
+}
+
+int align_maps(const std::vector<std::string>& args, Context& ctx) {
+  AlignConfig ac;
+  po::options_description desc("echoloc align");
+  desc.add_options()("map", po::value<std::string>(), "global feature map M")
+      ("local", po::value<std::string>(), "local feature map N, in its own frame")
+      ("position-tolerance", po::value(&ac.position_tolerance)->default_value(ac.position_tolerance), "metres: features match this close")
+      ("min-matches", po::value(&ac.min_matches)->default_value(ac.min_matches), "N: fewest matched features")
+      ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
+      ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
+      ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)");
+  po::variables_map vm;
+  if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
+  const FeatureMap global = read_map(required(vm, "map"));
+  const FeatureMap local = read_map(required(vm, "local"));
+  const auto started = Clock::now();
+  const RelocationResult result = align(global, local, ac);
+  nlohmann::json j = result_json(0, 0, result, ms_since(started), global, {});
+  j.erase("first");
+  j.erase("last");
+  ctx.out << j.dump() << "\n";
+  if (!ctx.out.flush()) throw InputError("-: write failed");
+  return 0;
+}
+
+int map_command(const std::vector<std::string>& args, Context& ctx) {
+  if (args.empty()) throw UsageError("missing map subcommand (derive, make or extract; try echoloc map --help)");
+  if (args[0] == "--help" || args[0] == "-h") {
+    ctx.out << "usage: echoloc map derive --map IN --out OUT\n"
+               "       echoloc map extract (--carmen FILE | --log FILE) --out MAP [options]\n"
+               "       echoloc map make --env NAME --out OUT\n\n"
+               "  derive   add the corners and edges where the map's walls meet\n"
+               "  extract  build a map from laser scans at known poses (a CARMEN log) or a sonar log with truth\n"
+               "  make     write one of the shipped environments (";
+    for (const std::string& n : environment_names()) ctx.out << (n == environment_names().front() ? "" : ", ") << n;
+    ctx.out << ")\n";
+    return 0;
+  }
+  po::options_description desc("echoloc map " + args[0]);
+  po::variables_map vm;
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "derive") {
+    desc.add_options()("map", po::value<std::string>(), "input feature map")("out", po::value<std::string>(), "output feature map");
+    if (!parse("echoloc map derive --map IN --out OUT", desc, rest, vm, ctx)) return 0;
+    const FeatureMap map = read_map(required(vm, "map"));
+    write_map(derive_corners_and_edges(map), required(vm, "out"));
+    return 0;
+  }
+  if (args[0] == "make") {
+    desc.add_options()("env", po::value<std::string>(), "environment name")("out", po::value<std::string>(), "output feature map");
+    if (!parse("echoloc map make --env NAME --out OUT", desc, rest, vm, ctx)) return 0;
+    const std::string out = required(vm, "out");
+    write_map(make_environment(required(vm, "env")).map, out);
+    return 0;
+  }
+  if (args[0] == "extract") return map_extract(std::vector<std::string>(args.begin() + 1, args.end()), ctx);
+  throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive, make or extract)");
+}
+
+int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  EvaluationConfig ec;
+  double success_theta_deg = ec.success_theta * 180.0 / std::numbers::pi;
+  po::options_description desc("echoloc evaluate");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
+      ("window", po::value(&ec.window)->default_value(ec.window), "W: frames per segment (1: single scans)")
+      ("stride", po::value(&ec.stride)->default_value(ec.stride), "S: frames between segment ends")
+      ("success-xy", po::value(&ec.success_xy)->default_value(ec.success_xy), "metres: a solution this close is correct")
+      ("success-theta-deg", po::value(&success_theta_deg)->default_value(success_theta_deg), "degrees: ... and this close in heading")
+      ("json", po::bool_switch(), "print the figures as JSON instead of a table")
+      ("method", po::value<std::string>()->default_value("search"), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
+      ("html", po::value<std::string>(), "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
+  desc.add(progress_options());
+  desc.add(ro.describe());
+  MclOptions mo;
+  desc.add(mo.describe());
+  po::variables_map vm;
+  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]", desc, args, vm, ctx)) return 0;
+  const std::string method = vm["method"].as<std::string>();
+  if (method != "search" && method != "mcl" && method != "both") throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  if (vm.count("html") && method != "search") throw UsageError("--html reports --method search only");
+  if (ec.window < 1 || ec.stride < 1) throw UsageError("--window and --stride must be at least 1");
+  if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0)) throw UsageError("--success-xy and --success-theta-deg must be positive");
+  ec.success_theta = success_theta_deg * std::numbers::pi / 180.0;
+  const std::string map_path = required(vm, "map"), log_path = required(vm, "log");
+  const FeatureMap map = read_map(map_path);
+  const SonarLog log = read_log(log_path);
+  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
+  if (method != "search")
+    return evaluate_baseline(method, mo.config(vm, log), relocator, map, log, ec, map_path, log_path, vm["json"].as<bool>(), ctx);
+  const double index_ms = prepare_search(relocator);
+  std::vector<SegmentOutcome> outcomes;
+  Progress progress(ctx.err, "evaluate", verbosity(vm), is_terminal(ctx.err));
+  const auto report = [&](const SegmentOutcome& o, int done, int total) {
+    progress.step(done, total, "frames " + std::to_string(o.first) + ".." + std::to_string(o.last) + ": " +
+                                   std::to_string(o.solutions) + " solutions, correct rank " + std::to_string(o.correct_rank) +
+                                   ", " + std::to_string(std::lround(o.elapsed_ms)) + " ms");
+  };
+  try {
+    outcomes = evaluate(search_method(relocator, log), log, ec, report);
+  } catch (const InputError& e) {
+    throw InputError(log_path + ": " + e.what());
+  }
+  progress.finish();
+  if (vm.count("html")) {
+    ReportConfig rc;
+    rc.details = {{"map", map_path}, {"log", log_path}, {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
+    rc.evaluation = ec;
+    rc.render.beta = relocator.relocator().config().beta;
+    json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
+  }
+  const EvaluationSummary summary = summarize(outcomes);
+  if (vm["json"].as<bool>()) {
+    nlohmann::json j = summary_json(summary, outcomes);
+    j["map"] = map_path;
+    j["log"] = log_path;
+    j["window"] = ec.window;
+    j["stride"] = ec.stride;
+    j["index_build_ms"] = index_ms;
+    ctx.out << j.dump() << "\n";
+  } else {
+    ctx.out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
+                                 std::to_string(ec.stride) + ")",
+                             summary)
+            << index_line(index_ms);
+  }
+  if (!ctx.out.flush()) throw InputError("-: write failed");
+  return 0;
+}
+
+const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, Context&), const char*>>& commands() {
+  static const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, Context&), const char*>> c{
+      {"relocate", {relocate, "relocate from one scan (--frame K) or a segment (--frames A:B)"}},
+      {"batch", {batch, "relocate every segment of a log, one JSON line each"}},
+      {"align", {align_maps, "place a local feature map in a global one"}},
+      {"local-map", {local_map, "fuse the returns of frames A..B into a local feature map"}},
+      {"map", {map_command, "map tools: derive corners and edges from walls, make a shipped environment"}},
+      {"evaluate", {evaluate_command, "relocate every segment of a log and score against its truth"}},
+      {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
+      {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
+      {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
+  };
+  return c;
+}
+
+void overview(std::ostream& out) {
+  out << "usage: echoloc <command> [options]   (echoloc <command> --help for details)\n\ncommands:\n";
+  for (const auto& [name, entry] : commands()) out << "  " << name << std::string(10 - name.size(), ' ') << entry.second << "\n";
+}
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  Context ctx{out, err};
+  try {
+    if (argc < 2) throw UsageError("missing command (try echoloc --help)");
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help") {
+      overview(out);
+      return 0;
+    }
+    const auto it = commands().find(name);
+    if (it == commands().end()) throw UsageError("unknown command '" + name + "' (try echoloc --help)");
+    return it->second.first(std::vector<std::string>(argv + 2, argv + argc), ctx);
+  } catch (const UsageError& e) {
+    err << "echoloc: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const po::error& e) {
+    err << "echoloc: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const ConfigError& e) {
+    err << "echoloc: bad option: " << one_line(e.what()) << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    err << "echoloc: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    err << "echoloc: " << one_line(e.what()) << "\n";
+    return 1;
+  }
+}
+
+}  // namespace echoloc

@@ -1,0 +1,36 @@
+#pragma once
+// What the subcommands of the CLI share: the context they write to, usage errors, option
+// parsing with --help. Internal to cli/.
+#include <boost/program_options.hpp>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "geometry/errors.h"
+
+namespace echoloc {
+
+// A usage error: bad or missing options (exit status 2).
+struct UsageError : Error {
+  using Error::Error;
+};
+
+struct Context {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+// Parses args against `desc` (adding --help); prints help and returns false for --help.
+bool parse(const std::string& usage, boost::program_options::options_description& desc,
+           const std::vector<std::string>& args, boost::program_options::variables_map& vm, Context& ctx);
+
+// The value of a required string option; UsageError naming it when missing.
+std::string required(const boost::program_options::variables_map& vm, const char* name);
+
+int simulate(const std::vector<std::string>& args, Context& ctx);
+int local_map(const std::vector<std::string>& args, Context& ctx);
+int render(const std::vector<std::string>& args, Context& ctx);
+int map_extract(const std::vector<std::string>& args, Context& ctx);     // echoloc map extract
+int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
+
+}  // namespace echoloc

@@ -1,0 +1,38 @@
+#pragma once
+// The Monte Carlo localization baseline on the command line: every MclConfig field as an option
+// and `echoloc evaluate --method mcl|both`. Internal to cli/.
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "data/sonar_log.h"
+#include "maps/feature_map.h"
+#include "cli/command.h"
+#include "evaluation/compare.h"
+#include "baselines/mcl/mcl.h"
+#include "relocation/relocate.h"
+
+namespace echoloc {
+
+// Options bound to an MclConfig; angles in degrees.
+class MclOptions {
+ public:
+  boost::program_options::options_description describe();
+  // The config from the parsed options; range limits from --min-range/--max-range if given,
+  // else the log's.
+  MclConfig config(const boost::program_options::variables_map& vm, const SonarLog& log) const;
+
+ private:
+  MclConfig c_;
+  double beta_deg_ = 30.0, kld_bin_theta_deg_ = 10.0, cluster_theta_deg_ = 10.0;
+  double plane_deg_ = 0.0, corner_deg_ = 40.0, edge_deg_ = 15.0, cylinder_deg_ = 0.0;
+};
+
+// `echoloc evaluate --method mcl|both`: evaluates MCL (and with "both" the search too) on the
+// log and prints the tables, or one JSON object (`json`), to ctx.out.
+int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, const SegmentRelocator& relocator,
+                      const FeatureMap& map, const SonarLog& log, const EvaluationConfig& ec,
+                      const std::string& map_path, const std::string& log_path, bool json, Context& ctx);
+
+}  // namespace echoloc

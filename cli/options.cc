@@ -1,0 +1,105 @@
+#include "cli/options.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+
+#include "geometry/errors.h"
+
+namespace echoloc {
+namespace po = boost::program_options;
+
+po::options_description RelocationOptions::describe() {
+  po::options_description d("Relocation (Algorithm 1) options");
+  d.add_options()
+      ("range-tolerance", po::value(&c_.range_tolerance)->default_value(c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)")
+      ("beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "visibility angle beta, full width, degrees (Eq. 3.2)")
+      ("min-matches", po::value(&c_.min_matches)->default_value(c_.min_matches), "N: fewest matched returns for a solution")
+      ("delta", po::value(&c_.delta)->default_value(c_.delta), "Delta: keep solutions within Delta matches of the best")
+      ("cluster-xy", po::value(&c_.cluster_xy)->default_value(c_.cluster_xy), "x_e = y_e, metres: clustering tolerance")
+      ("cluster-theta-deg", po::value(&cluster_theta_deg_)->default_value(cluster_theta_deg_), "theta_e, degrees: clustering tolerance")
+      ("min-range", po::value<double>(), "metres; default: the log's min_range")
+      ("max-range", po::value<double>(), "metres; default: the log's max_range")
+      ("range-sigma", po::value(&c_.range_sigma)->default_value(c_.range_sigma), "metres: range residual sigma at zero range, in refinement")
+      ("range-sigma-per-metre", po::value(&c_.range_sigma_per_metre)->default_value(c_.range_sigma_per_metre), "range residual sigma grows by this much per metre of range")
+      ("bearing-sigma-deg", po::value(&bearing_sigma_deg_)->default_value(bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement")
+      ("angle-sigma-deg", po::value(&angle_sigma_deg_)->default_value(angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
+      ("loss", po::value(&loss_)->default_value(loss_), "robust loss on range residuals: none, huber or cauchy")
+      ("loss-scale", po::value(&c_.loss_scale)->default_value(c_.loss_scale), "robust loss scale, in range sigmas")
+      ("refine-rounds", po::value(&c_.refine_rounds)->default_value(c_.refine_rounds), "re-match and re-solve rounds in refinement")
+      ("unique-features", po::bool_switch(&c_.unique_features), "each feature explains at most one return")
+      ("max-solutions", po::value(&c_.max_solutions)->default_value(c_.max_solutions), "return at most this many solutions (0: all)")
+      ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
+      ("threads", po::value(&c_.threads)->default_value(c_.threads), "threads (0: all cores); the result is the same for any count")
+      ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
+      ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
+      ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
+      ("scan-generators", po::value(&scan_generators_)->default_value(scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
+      ("scan-by-kind", po::value(&scan_by_kind_)->default_value(scan_by_kind_), "segments (local-map): when the local map fused at least this share of a frame's returns, its search first pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
+      ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
+      ("converge-rounds", po::value(&converge_rounds_)->default_value(converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
+      ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
+      ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
+      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
+  return d;
+}
+
+RelocationConfig RelocationOptions::config(const po::variables_map& vm, const SonarLog& log) const {
+  RelocationConfig c = c_;
+  constexpr double deg = std::numbers::pi / 180.0;
+  c.beta = beta_deg_ * deg;
+  c.cluster_theta = cluster_theta_deg_ * deg;
+  c.bearing_sigma = bearing_sigma_deg_ * deg;
+  c.angle_sigma = angle_sigma_deg_ * deg;
+  if (loss_ == "none") c.loss = RobustLoss::None;
+  else if (loss_ == "huber") c.loss = RobustLoss::Huber;
+  else if (loss_ == "cauchy") c.loss = RobustLoss::Cauchy;
+  else throw ConfigError("--loss must be none, huber or cauchy, not '" + loss_ + "'");
+  c.min_range = vm.count("min-range") ? vm["min-range"].as<double>() : log.min_range;
+  c.max_range = vm.count("max-range") ? vm["max-range"].as<double>() : log.max_range;
+  // The pairing index must reach across the log's own ring, whatever the robot's size.
+  double spread = 0.0;
+  for (const Pose2& a : log.sensors)
+    for (const Pose2& b : log.sensors) spread = std::max(spread, std::hypot(a.x - b.x, a.y - b.y));
+  if (spread > 100.0) throw InputError("the log's sensors are " + std::to_string(spread) + " m apart; at most 100 m is supported");
+  c.max_sensor_spacing = std::max(c.max_sensor_spacing, spread);
+  c.validate();
+  return c;
+}
+
+SegmentConfig RelocationOptions::segment() const {
+  SegmentConfig s;
+  if (segment_method_ != "local-map" && segment_method_ != "search")
+    throw ConfigError("--segment-method must be local-map or search, not '" + segment_method_ + "'");
+  s.use_local_map = segment_method_ == "local-map";
+  s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
+  s.scan_frames = scan_frames_;
+  s.scan_generators = scan_generators_;
+  s.scan_by_kind = scan_by_kind_;
+  s.rescan_delta = rescan_delta_;
+  s.converge_rounds = converge_rounds_;
+  s.search_below = search_below_;
+  s.search_margin_sigmas = search_margin_sigmas_;
+  return s;
+}
+
+FrameRange parse_frames(const std::string& text) {
+  auto number = [&](std::string_view s) {
+    int v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || end != s.data() + s.size() || v < 0)
+      throw ConfigError("frames '" + text + "' must be K or A:B with non-negative integers");
+    return v;
+  };
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) {
+    const int k = number(text);
+    return {k, k};
+  }
+  const FrameRange r{number(std::string_view(text).substr(0, colon)), number(std::string_view(text).substr(colon + 1))};
+  if (r.first > r.last) throw ConfigError("frames '" + text + "': the first frame comes after the last");
+  return r;
+}
+
+}  // namespace echoloc

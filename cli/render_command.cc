@@ -1,0 +1,144 @@
+// echoloc render: one relocation as an SVG picture (report/render.h). The solutions come from
+// a result file (--result, as relocate prints it) or, given a log and no result, from running
+// the relocation on the frames asked for as `relocate` does, so one command shows everything.
+// A local map drawn over the global one comes from a file (--local) or is fused from the
+// segment's own returns (--local-map, local_mapping/local_map.h).
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <numbers>
+#include <vector>
+
+#include "maps/json_support.h"
+#include "local_mapping/local_map.h"
+#include "cli/command.h"
+#include "cli/options.h"
+#include "report/render.h"
+#include "pipeline/result_json.h"
+#include "pipeline/segment_relocation.h"
+
+namespace echoloc {
+namespace po = boost::program_options;
+namespace {
+
+// "a,b,c,..." as exactly n finite numbers; UsageError naming the option otherwise.
+std::vector<double> numbers(const std::string& text, std::size_t n, const char* option) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data() + start, text.data() + comma, v);
+    if (ec != std::errc() || end != text.data() + comma || !std::isfinite(v)) break;
+    out.push_back(v);
+    start = comma + 1;
+  }
+  if (out.size() != n || start != text.size() + 1)
+    throw UsageError(std::string("--") + option + " '" + text + "' must be " + std::to_string(n) + " comma-separated numbers");
+  return out;
+}
+
+}  // namespace
+
+int render(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  RenderConfig rc;
+  po::options_description desc("echoloc render");
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log: draws the returns, and the truth where the log has it")
+      ("frame", po::value<int>(), "the single scan of frame K")
+      ("frames", po::value<std::string>(), "A:B: the segment of frames A..B (returns carried to B by odometry)")
+      ("result", po::value<std::string>(), "a result as relocate prints it (default with --log: relocate now)")
+      ("local", po::value<std::string>(), "a local feature map (its own frame) drawn over the map")
+      ("local-map", po::bool_switch(), "or: draw the local map fused from the segment's returns")
+      ("local-pose", po::value<std::string>(), "X,Y,THETA (metres, radians): where the local map's origin lies; default: the solution the returns hang from")
+      ("at", po::value(&rc.returns_at)->default_value(rc.returns_at), "rank of the solution the returns (and local map) hang from; 0: the truth")
+      ("view", po::value<std::string>(), "X0,Y0,X1,Y1: the part of the map drawn, metres (default: all of it)")
+      ("width", po::value(&rc.width)->default_value(rc.width), "picture width in pixels")
+      ("max-drawn", po::value(&rc.max_solutions)->default_value(rc.max_solutions), "draw at most this many solutions")
+      ("title", po::value(&rc.title), "a line of text above the picture")
+      ("out", po::value<std::string>(), "output SVG file, - for stdout");
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc render --map M [--log L (--frame K | --frames A:B)] [--result R] [--local N] --out F.svg [options]",
+             desc, args, vm, ctx))
+    return 0;
+  if (vm.count("frame") && vm.count("frames")) throw UsageError("give at most one of --frame K or --frames A:B");
+  const bool fused = vm["local-map"].as<bool>();
+  if (fused && (vm.count("local") || !vm.count("log"))) throw UsageError("--local-map needs --log, and not --local");
+  if (vm.count("view")) {
+    const std::vector<double> v = numbers(vm["view"].as<std::string>(), 4, "view");
+    if (!(v[0] < v[2] && v[1] < v[3])) throw UsageError("--view needs X0 < X1 and Y0 < Y1");
+    rc.view = Eigen::AlignedBox2d(Eigen::Vector2d(v[0], v[1]), Eigen::Vector2d(v[2], v[3]));
+  }
+  const std::string out_path = required(vm, "out");
+  const std::string map_path = required(vm, "map");
+  const FeatureMap map = read_map(map_path);
+
+  std::optional<ResultRecord> record;
+  if (vm.count("result")) record = read_result(vm["result"].as<std::string>());
+  std::optional<FrameRange> range;
+  if (vm.count("frame")) range = FrameRange{vm["frame"].as<int>(), vm["frame"].as<int>()};
+  if (vm.count("frames")) range = parse_frames(vm["frames"].as<std::string>());
+  if (range && range->first < 0) throw UsageError("--frame must be zero or more");
+  if (record && record->first >= 0) {
+    const FrameRange used{record->first, record->last};
+    if (range && (range->first != used.first || range->last != used.last))
+      throw UsageError("the result is for frames " + std::to_string(used.first) + ":" + std::to_string(used.last) +
+                       ", not the frames asked for");
+    range = used;
+  }
+
+  RenderInput in;
+  in.map = &map;
+  FeatureMap local;
+  std::vector<Observation> obs;
+  RelocationResult result;
+  if (vm.count("log")) {
+    const std::string log_path = vm["log"].as<std::string>();
+    const SonarLog log = read_log(log_path);
+    if (!range) throw UsageError("with --log, give --frame K or --frames A:B (or a --result that names its frames)");
+    try {
+      obs = observations(log, range->first, range->last);
+    } catch (const InputError& e) {
+      throw InputError(log_path + ": " + e.what());
+    }
+    in.truth = log.frames[range->last].truth;
+    const RelocationConfig config = ro.config(vm, log);
+    if (!record) result = SegmentRelocator(map, config, ro.segment()).relocate(obs);
+    if (fused) {
+      LocalMapConfig lc = ro.segment().local_map;  // as segment relocation builds it
+      lc.beta = config.beta;
+      lc.max_range = std::min(lc.max_range, config.max_range);
+      local = build_local_map(obs, lc).feature_map();  // may be empty: nothing is drawn
+    }
+  }
+  rc.beta = ro.config(vm, SonarLog{}).beta;
+  if (record) result = to_relocation_result(*record, map, obs, vm["result"].as<std::string>());
+  in.observations = obs;
+  if (record || vm.count("log")) in.result = &result;
+
+  if (vm.count("local")) local = read_map(vm["local"].as<std::string>());
+  if (vm.count("local") || fused) {
+    in.local_map = &local;
+    if (vm.count("local-pose")) {
+      const std::vector<double> p = numbers(vm["local-pose"].as<std::string>(), 3, "local-pose");
+      in.local_pose = {p[0], p[1], p[2]};
+    } else if (const std::optional<Pose2> at = returns_pose(in, rc)) {
+      in.local_pose = *at;
+    } else {
+      throw UsageError("--local needs --local-pose, or a solution or truth to place it at");
+    }
+  }
+  const std::string svg = render_svg_document(in, rc);
+  if (out_path == "-") {
+    ctx.out << svg;
+    if (!ctx.out.flush()) throw InputError("-: write failed");
+  } else {
+    json_support::write_file(out_path, svg);
+  }
+  return 0;
+}
+
+}  // namespace echoloc

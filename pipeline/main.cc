@@ -1,5 +1,0 @@
-#include <iostream>
-
-#include "pipeline/cli.h"
-
-int main(int argc, char** argv) { return echoloc::run_cli(argc, argv, std::cout, std::cerr); }
