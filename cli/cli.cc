@@ -1,29 +1,30 @@
 #include "cli/cli.h"
-#include "cli/command.h"
 
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/mcl_options.h"
+#include "cli/options.h"
+#include "cli/progress.h"
+#include "evaluation/evaluate.h"
 #include "geometry/errors.h"
 #include "maps/derive.h"
 #include "maps/environments.h"
 #include "maps/feature_map.h"
 #include "maps/json_support.h"
-#include "evaluation/evaluate.h"
-#include "cli/mcl_options.h"
-#include "cli/options.h"
-#include "cli/progress.h"
-#include "report/report.h"
 #include "pipeline/result_json.h"
 #include "relocation/align.h"
 #include "relocation/relocate.h"
+#include "report/report.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -36,10 +37,12 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 int relocate(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
   po::options_description desc("echoloc relocate");
+  // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
       ("frame", po::value<int>(), "relocate from the single scan of frame K")
       ("frames", po::value<std::string>(), "A:B: relocate from frames A..B with their odometry (pose at B)");
+  // clang-format on
   desc.add(ro.describe());
   po::variables_map vm;
   if (!parse("echoloc relocate --map M --log L (--frame K | --frames A:B) [options]", desc, args, vm, ctx)) return 0;
@@ -61,15 +64,18 @@ int relocate(const std::vector<std::string>& args, Context& ctx) {
 int batch(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
   po::options_description desc("echoloc batch");
+  // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
       ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
       ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
       ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+  // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
   po::variables_map vm;
-  if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx)) return 0;
+  if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx))
+    return 0;
   const int window = vm["window"].as<int>(), stride = vm["stride"].as<int>();
   if (window < 1) throw UsageError("--window must be at least 1");
   if (stride < 1) throw UsageError("--stride must be at least 1");
@@ -77,7 +83,8 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   const SonarLog log = read_log(required(vm, "log"));
   const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
   const int frames = static_cast<int>(log.frames.size());
-  if (window > frames) throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
+  if (window > frames)
+    throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
   const std::string out_path = vm["out"].as<std::string>();
   std::ofstream file;
   if (out_path != "-") {
@@ -94,8 +101,10 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
     const RelocationResult result = relocator.relocate(obs);
     const double ms = ms_since(started);
     out << result_json(first, last, result, ms, map, obs).dump() << "\n";
-    progress.step(++done, segments, "frames " + std::to_string(first) + ".." + std::to_string(last) + ": " +
-                                        std::to_string(result.solutions.size()) + " solutions, " + std::to_string(std::lround(ms)) + " ms");
+    progress.step(++done, segments,
+                  "frames " + std::to_string(first) + ".." + std::to_string(last) + ": " +
+                      std::to_string(result.solutions.size()) + " solutions, " + std::to_string(std::lround(ms)) +
+                      " ms");
   }
   progress.finish();
   out.flush();
@@ -106,6 +115,7 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
 int align_maps(const std::vector<std::string>& args, Context& ctx) {
   AlignConfig ac;
   po::options_description desc("echoloc align");
+  // clang-format off
   desc.add_options()("map", po::value<std::string>(), "global feature map M")
       ("local", po::value<std::string>(), "local feature map N, in its own frame")
       ("position-tolerance", po::value(&ac.position_tolerance)->default_value(ac.position_tolerance), "metres: features match this close")
@@ -113,6 +123,7 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
       ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
       ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
       ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)");
+  // clang-format on
   po::variables_map vm;
   if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
   const FeatureMap global = read_map(required(vm, "map"));
@@ -144,14 +155,16 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
   po::variables_map vm;
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "derive") {
-    desc.add_options()("map", po::value<std::string>(), "input feature map")("out", po::value<std::string>(), "output feature map");
+    desc.add_options()("map", po::value<std::string>(), "input feature map")("out", po::value<std::string>(),
+                                                                             "output feature map");
     if (!parse("echoloc map derive --map IN --out OUT", desc, rest, vm, ctx)) return 0;
     const FeatureMap map = read_map(required(vm, "map"));
     write_map(derive_corners_and_edges(map), required(vm, "out"));
     return 0;
   }
   if (args[0] == "make") {
-    desc.add_options()("env", po::value<std::string>(), "environment name")("out", po::value<std::string>(), "output feature map");
+    desc.add_options()("env", po::value<std::string>(), "environment name")("out", po::value<std::string>(),
+                                                                            "output feature map");
     if (!parse("echoloc map make --env NAME --out OUT", desc, rest, vm, ctx)) return 0;
     const std::string out = required(vm, "out");
     write_map(make_environment(required(vm, "env")).map, out);
@@ -166,6 +179,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   EvaluationConfig ec;
   double success_theta_deg = ec.success_theta * 180.0 / std::numbers::pi;
   po::options_description desc("echoloc evaluate");
+  // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
       ("window", po::value(&ec.window)->default_value(ec.window), "W: frames per segment (1: single scans)")
@@ -175,31 +189,38 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
       ("json", po::bool_switch(), "print the figures as JSON instead of a table")
       ("method", po::value<std::string>()->default_value("search"), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
       ("html", po::value<std::string>(), "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
+  // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
   MclOptions mo;
   desc.add(mo.describe());
   po::variables_map vm;
-  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]", desc, args, vm, ctx)) return 0;
+  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]",
+             desc, args, vm, ctx))
+    return 0;
   const std::string method = vm["method"].as<std::string>();
-  if (method != "search" && method != "mcl" && method != "both") throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  if (method != "search" && method != "mcl" && method != "both")
+    throw UsageError("--method must be search, mcl or both, not '" + method + "'");
   if (vm.count("html") && method != "search") throw UsageError("--html reports --method search only");
   if (ec.window < 1 || ec.stride < 1) throw UsageError("--window and --stride must be at least 1");
-  if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0)) throw UsageError("--success-xy and --success-theta-deg must be positive");
+  if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0))
+    throw UsageError("--success-xy and --success-theta-deg must be positive");
   ec.success_theta = success_theta_deg * std::numbers::pi / 180.0;
   const std::string map_path = required(vm, "map"), log_path = required(vm, "log");
   const FeatureMap map = read_map(map_path);
   const SonarLog log = read_log(log_path);
   const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
   if (method != "search")
-    return evaluate_baseline(method, mo.config(vm, log), relocator, map, log, ec, map_path, log_path, vm["json"].as<bool>(), ctx);
+    return evaluate_baseline(method, mo.config(vm, log), relocator, map, log, ec, map_path, log_path,
+                             vm["json"].as<bool>(), ctx);
   const double index_ms = prepare_search(relocator);
   std::vector<SegmentOutcome> outcomes;
   Progress progress(ctx.err, "evaluate", verbosity(vm), is_terminal(ctx.err));
   const auto report = [&](const SegmentOutcome& o, int done, int total) {
-    progress.step(done, total, "frames " + std::to_string(o.first) + ".." + std::to_string(o.last) + ": " +
-                                   std::to_string(o.solutions) + " solutions, correct rank " + std::to_string(o.correct_rank) +
-                                   ", " + std::to_string(std::lround(o.elapsed_ms)) + " ms");
+    progress.step(done, total,
+                  "frames " + std::to_string(o.first) + ".." + std::to_string(o.last) + ": " +
+                      std::to_string(o.solutions) + " solutions, correct rank " + std::to_string(o.correct_rank) +
+                      ", " + std::to_string(std::lround(o.elapsed_ms)) + " ms");
   };
   try {
     outcomes = evaluate(search_method(relocator, log), log, ec, report);
@@ -209,7 +230,9 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   progress.finish();
   if (vm.count("html")) {
     ReportConfig rc;
-    rc.details = {{"map", map_path}, {"log", log_path}, {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
+    rc.details = {{"map", map_path},
+                  {"log", log_path},
+                  {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
     rc.evaluation = ec;
     rc.render.beta = relocator.relocator().config().beta;
     json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
@@ -250,7 +273,8 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
 
 void overview(std::ostream& out) {
   out << "usage: echoloc <command> [options]   (echoloc <command> --help for details)\n\ncommands:\n";
-  for (const auto& [name, entry] : commands()) out << "  " << name << std::string(10 - name.size(), ' ') << entry.second << "\n";
+  for (const auto& [name, entry] : commands())
+    out << "  " << name << std::string(10 - name.size(), ' ') << entry.second << "\n";
 }
 
 std::string one_line(std::string s) {

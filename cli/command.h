@@ -1,10 +1,11 @@
 #pragma once
 // What the subcommands of the CLI share: the context they write to, usage errors, option
 // parsing with --help. Internal to cli/.
-#include <boost/program_options.hpp>
 #include <iosfwd>
 #include <string>
 #include <vector>
+
+#include <boost/program_options.hpp>
 
 #include "geometry/errors.h"
 

@@ -5,13 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+
 #include <nlohmann/json.hpp>
 
+#include "cli/command.h"
 #include "data/carmen.h"
 #include "data/laser_points.h"
 #include "data/sonar_log.h"
 #include "maps/extract.h"
-#include "cli/command.h"
 #include "report/map_svg.h"
 
 namespace echoloc {
@@ -70,6 +71,7 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   double merge_angle_deg = c.merge_angle / ExtractConfig::kDeg;
   int track = 10;
   po::options_description desc("echoloc map extract");
+  // clang-format off
   desc.add_options()("carmen", po::value<std::string>(), "CARMEN laser log (plain or .gz), poses taken as true")
       ("log", po::value<std::string>(), "or: sonar log with truth (echoloc-log/1); returns become points on the sensor axes")
       ("out", po::value<std::string>(), "output feature map (echoloc-map/1)")
@@ -95,8 +97,10 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("min-point-scans", po::value(&c.min_point_scans)->default_value(c.min_point_scans), "corners and edges seen in this many scans are added where walls do not give them")
       ("min-cylinder-scans", po::value(&c.min_cylinder_scans)->default_value(c.min_cylinder_scans), "cylinders seen in fewer scans are dropped")
       ("fit-distance", po::value(&c.fit_distance)->default_value(c.fit_distance), "metres: a point this close to a feature is explained");
+  // clang-format on
   po::variables_map vm;
-  if (!parse("echoloc map extract (--carmen FILE | --log FILE) --out MAP [--svg FILE] [options]", desc, args, vm, ctx)) return 0;
+  if (!parse("echoloc map extract (--carmen FILE | --log FILE) --out MAP [--svg FILE] [options]", desc, args, vm, ctx))
+    return 0;
   if (vm.count("carmen") == vm.count("log")) throw UsageError("give exactly one of --carmen FILE or --log FILE");
   if (sel.every < 1 || sel.offset < 0) throw UsageError("--every must be at least 1 and --offset at least 0");
   if (track < 1) throw UsageError("--track must be at least 1");
@@ -129,9 +133,15 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   std::map<std::string, int> types;
   for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
   const ExtractStats& s = ex.stats;
-  nlohmann::ordered_json j{{"map", out_path}, {"scans", s.scans}, {"points", s.points}, {"pieces", s.pieces},
-                           {"circles", s.circles}, {"walls_merged", s.walls_merged}, {"walls_kept", s.walls_kept},
-                           {"cylinders_merged", s.cylinders_merged}, {"features", ex.map.features.size()}};
+  nlohmann::ordered_json j{{"map", out_path},
+                           {"scans", s.scans},
+                           {"points", s.points},
+                           {"pieces", s.pieces},
+                           {"circles", s.circles},
+                           {"walls_merged", s.walls_merged},
+                           {"walls_kept", s.walls_kept},
+                           {"cylinders_merged", s.cylinders_merged},
+                           {"features", ex.map.features.size()}};
   for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
   j["fit_distance"] = c.fit_distance;
   j["explained"] = s.explained_fraction();

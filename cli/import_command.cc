@@ -3,9 +3,9 @@
 // drifting from the truth as data/odometry.h models it.
 #include <nlohmann/json.hpp>
 
+#include "cli/command.h"
 #include "data/pseudo_sonar.h"
 #include "data/rings.h"
-#include "cli/command.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -27,6 +27,7 @@ int import_command(const std::vector<std::string>& args, Context& ctx) {
   double plane = c.plane_beta / deg, corner = c.corner_beta / deg, edge = c.edge_beta / deg;
   double cylinder = c.cylinder_beta / deg, clutter = c.clutter_beta / deg, view = c.view_beta / deg;
   po::options_description desc("echoloc import carmen");
+  // clang-format off
   desc.add_options()("in", po::value<std::string>(), "CARMEN laser log (plain or .gz); its poses are the truth")
       ("out", po::value<std::string>(), "output sonar log (echoloc-log/1)")
       ("ring", po::value(&ring_name)->default_value(ring_name), "sensor ring: b21, pioneer or nomad (only sensors whose widest cone is inside the laser's view are kept)")
@@ -53,11 +54,13 @@ int import_command(const std::vector<std::string>& args, Context& ctx) {
       ("odom-translation-scale", po::value(&odo.translation_scale)->default_value(odo.translation_scale), "odometry: distance scale error")
       ("odom-rotation-scale", po::value(&odo.rotation_scale)->default_value(odo.rotation_scale), "odometry: rotation scale error")
       ("odom-curvature-bias", po::value(&odo.curvature_bias)->default_value(odo.curvature_bias), "odometry: rad of heading per metre driven");
+  // clang-format on
   po::variables_map vm;
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (!parse("echoloc import carmen --in FILE --out LOG [--ring NAME] [options]", desc, rest, vm, ctx)) return 0;
   if (every < 1 || offset < 0) throw UsageError("--every must be at least 1 and --offset at least 0");
-  if (odometry != "default" && odometry != "perfect") throw UsageError("--odometry must be default or perfect, not '" + odometry + "'");
+  if (odometry != "default" && odometry != "perfect")
+    throw UsageError("--odometry must be default or perfect, not '" + odometry + "'");
   if (odometry == "perfect") odo = OdometryConfig::perfect();
   c.plane_beta = plane * deg;
   c.corner_beta = corner * deg;
@@ -70,14 +73,17 @@ int import_command(const std::vector<std::string>& args, Context& ctx) {
   const std::vector<Pose2> ring = ring_by_name(ring_name);
   const CarmenLog carmen = read_carmen(in);
   if (std::size_t(offset) >= carmen.scans.size())
-    throw UsageError("--offset " + std::to_string(offset) + " is beyond the log's " + std::to_string(carmen.scans.size()) + " scans");
+    throw UsageError("--offset " + std::to_string(offset) + " is beyond the log's " +
+                     std::to_string(carmen.scans.size()) + " scans");
   PseudoSonarCounts counts;
   const SonarLog log = pseudo_sonar_log(carmen, ring, c, odo, seed, every, offset, &counts);
   write_log(log, out);
   std::size_t echoes = 0;
   for (const Frame& f : log.frames)
     for (const auto& r : f.ranges) echoes += r.has_value();
-  nlohmann::ordered_json j{{"log", out}, {"frames", log.frames.size()}, {"sensors", log.sensors.size()},
+  nlohmann::ordered_json j{{"log", out},
+                           {"frames", log.frames.size()},
+                           {"sensors", log.sensors.size()},
                            {"echoes", echoes},
                            {"echo_fraction", double(echoes) / double(log.frames.size() * log.sensors.size())}};
   for (std::size_t k = 1; k < counts.by_kind.size(); ++k)

@@ -52,8 +52,9 @@ int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, co
       j["search"] = summary_json(search.summary, search.outcomes);
       j["search"]["index_build_ms"] = search.setup_ms;
       j["mcl"] = m;
-      j["cpu_ratio"] = search.summary.total_cpu_ms > 0 ? nlohmann::json(filter.summary.total_cpu_ms / search.summary.total_cpu_ms)
-                                                       : nlohmann::json(nullptr);
+      j["cpu_ratio"] = search.summary.total_cpu_ms > 0
+                           ? nlohmann::json(filter.summary.total_cpu_ms / search.summary.total_cpu_ms)
+                           : nlohmann::json(nullptr);
     } else {
       j.update(m);
     }
@@ -61,7 +62,8 @@ int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, co
   } else {
     if (method == "both")
       ctx.out << summary_table(title + "  search (Algorithm 1)", search.summary) << index_line(search.setup_ms) << "\n";
-    ctx.out << summary_table(title + "  Monte Carlo localization", filter.summary) << mcl_details(filter, mcl_config.particles);
+    ctx.out << summary_table(title + "  Monte Carlo localization", filter.summary)
+            << mcl_details(filter, mcl_config.particles);
     if (method == "both") ctx.out << "\n" << comparison_table(search, filter);
   }
   if (!ctx.out.flush()) throw InputError("-: write failed");

@@ -11,6 +11,7 @@ namespace po = boost::program_options;
 po::options_description MclOptions::describe() {
   po::options_description d("Monte Carlo localization (--method mcl or both) options");
   MotionNoise& n = c_.motion;
+  // clang-format off
   d.add_options()
       ("particles", po::value(&c_.particles)->default_value(c_.particles), "M: particles (with --mcl-kld: the most)")
       ("mcl-alpha1", po::value(&n.rot_rot)->default_value(n.rot_rot), "motion noise: rotation variance per rotation^2 (Table 5.6)")
@@ -46,6 +47,7 @@ po::options_description MclOptions::describe() {
       ("mcl-min-cluster-weight", po::value(&c_.min_cluster_weight)->default_value(c_.min_cluster_weight), "drop clusters with a smaller share of the particles")
       ("mcl-seed", po::value(&c_.seed)->default_value(c_.seed), "random seed (with each segment's frames)")
       ("mcl-threads", po::value(&c_.threads)->default_value(c_.threads), "threads weighting particles");
+  // clang-format on
   return d;
 }
 

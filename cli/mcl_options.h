@@ -1,16 +1,17 @@
 #pragma once
 // The Monte Carlo localization baseline on the command line: every MclConfig field as an option
 // and `echoloc evaluate --method mcl|both`. Internal to cli/.
-#include <boost/program_options.hpp>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "data/sonar_log.h"
-#include "maps/feature_map.h"
-#include "cli/command.h"
-#include "evaluation/compare.h"
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
 #include "baselines/mcl/mcl.h"
+#include "cli/command.h"
+#include "data/sonar_log.h"
+#include "evaluation/compare.h"
+#include "maps/feature_map.h"
 #include "relocation/relocate.h"
 
 namespace echoloc {

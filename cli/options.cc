@@ -12,6 +12,7 @@ namespace po = boost::program_options;
 
 po::options_description RelocationOptions::describe() {
   po::options_description d("Relocation (Algorithm 1) options");
+  // clang-format off
   d.add_options()
       ("range-tolerance", po::value(&c_.range_tolerance)->default_value(c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)")
       ("beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "visibility angle beta, full width, degrees (Eq. 3.2)")
@@ -42,6 +43,7 @@ po::options_description RelocationOptions::describe() {
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
       ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
       ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
+  // clang-format on
   return d;
 }
 
@@ -52,17 +54,22 @@ RelocationConfig RelocationOptions::config(const po::variables_map& vm, const So
   c.cluster_theta = cluster_theta_deg_ * deg;
   c.bearing_sigma = bearing_sigma_deg_ * deg;
   c.angle_sigma = angle_sigma_deg_ * deg;
-  if (loss_ == "none") c.loss = RobustLoss::None;
-  else if (loss_ == "huber") c.loss = RobustLoss::Huber;
-  else if (loss_ == "cauchy") c.loss = RobustLoss::Cauchy;
-  else throw ConfigError("--loss must be none, huber or cauchy, not '" + loss_ + "'");
+  if (loss_ == "none")
+    c.loss = RobustLoss::None;
+  else if (loss_ == "huber")
+    c.loss = RobustLoss::Huber;
+  else if (loss_ == "cauchy")
+    c.loss = RobustLoss::Cauchy;
+  else
+    throw ConfigError("--loss must be none, huber or cauchy, not '" + loss_ + "'");
   c.min_range = vm.count("min-range") ? vm["min-range"].as<double>() : log.min_range;
   c.max_range = vm.count("max-range") ? vm["max-range"].as<double>() : log.max_range;
   // The pairing index must reach across the log's own ring, whatever the robot's size.
   double spread = 0.0;
   for (const Pose2& a : log.sensors)
     for (const Pose2& b : log.sensors) spread = std::max(spread, std::hypot(a.x - b.x, a.y - b.y));
-  if (spread > 100.0) throw InputError("the log's sensors are " + std::to_string(spread) + " m apart; at most 100 m is supported");
+  if (spread > 100.0)
+    throw InputError("the log's sensors are " + std::to_string(spread) + " m apart; at most 100 m is supported");
   c.max_sensor_spacing = std::max(c.max_sensor_spacing, spread);
   c.validate();
   return c;

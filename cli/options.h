@@ -1,9 +1,10 @@
 #pragma once
 // Command-line options for the library config structs: every field of RelocationConfig, with
 // its documented default, and the frame-range syntax A:B.
-#include <boost/program_options.hpp>
 #include <optional>
 #include <string>
+
+#include <boost/program_options.hpp>
 
 #include "data/sonar_log.h"
 #include "pipeline/segment_relocation.h"

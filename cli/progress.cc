@@ -1,11 +1,10 @@
 #include "cli/progress.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <unistd.h>
 
 #include "cli/command.h"
 
@@ -19,8 +18,10 @@ constexpr auto kRedraw = std::chrono::milliseconds(100);  // at most ten redraws
 std::string clock_text(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
   return buf;
 }
 
@@ -28,13 +29,16 @@ std::string clock_text(double seconds) {
 
 po::options_description progress_options() {
   po::options_description d("Progress (on stderr)");
+  // clang-format off
   d.add_options()("quiet", po::bool_switch(), "no progress bar")
       ("verbose", po::bool_switch(), "one line per segment instead of the bar (also when stderr is not a terminal)");
+  // clang-format on
   return d;
 }
 
 Verbosity verbosity(const po::variables_map& vm) {
-  const bool quiet = vm.count("quiet") && vm["quiet"].as<bool>(), verbose = vm.count("verbose") && vm["verbose"].as<bool>();
+  const bool quiet = vm.count("quiet") && vm["quiet"].as<bool>(),
+             verbose = vm.count("verbose") && vm["verbose"].as<bool>();
   if (quiet && verbose) throw UsageError("give at most one of --quiet and --verbose");
   return quiet ? Verbosity::Quiet : verbose ? Verbosity::Verbose : Verbosity::Normal;
 }

@@ -2,10 +2,11 @@
 // Progress of long runs (batch, evaluate) on stderr: a bar with segments done, rate and time
 // left, redrawn in place (\r) when stderr is a terminal and silent when it is not; --quiet
 // silences it, --verbose prints one line per segment instead (terminal or not).
-#include <boost/program_options.hpp>
 #include <chrono>
 #include <iosfwd>
 #include <string>
+
+#include <boost/program_options.hpp>
 
 namespace echoloc {
 

@@ -6,17 +6,17 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <optional>
 #include <numbers>
+#include <optional>
 #include <vector>
 
-#include "maps/json_support.h"
-#include "local_mapping/local_map.h"
 #include "cli/command.h"
 #include "cli/options.h"
-#include "report/render.h"
+#include "local_mapping/local_map.h"
+#include "maps/json_support.h"
 #include "pipeline/result_json.h"
 #include "pipeline/segment_relocation.h"
+#include "report/render.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -35,7 +35,8 @@ std::vector<double> numbers(const std::string& text, std::size_t n, const char* 
     start = comma + 1;
   }
   if (out.size() != n || start != text.size() + 1)
-    throw UsageError(std::string("--") + option + " '" + text + "' must be " + std::to_string(n) + " comma-separated numbers");
+    throw UsageError(std::string("--") + option + " '" + text + "' must be " + std::to_string(n) +
+                     " comma-separated numbers");
   return out;
 }
 
@@ -45,6 +46,7 @@ int render(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
   RenderConfig rc;
   po::options_description desc("echoloc render");
+  // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log: draws the returns, and the truth where the log has it")
       ("frame", po::value<int>(), "the single scan of frame K")
@@ -59,10 +61,12 @@ int render(const std::vector<std::string>& args, Context& ctx) {
       ("max-drawn", po::value(&rc.max_solutions)->default_value(rc.max_solutions), "draw at most this many solutions")
       ("title", po::value(&rc.title), "a line of text above the picture")
       ("out", po::value<std::string>(), "output SVG file, - for stdout");
+  // clang-format on
   desc.add(ro.describe());
   po::variables_map vm;
-  if (!parse("echoloc render --map M [--log L (--frame K | --frames A:B)] [--result R] [--local N] --out F.svg [options]",
-             desc, args, vm, ctx))
+  if (!parse(
+          "echoloc render --map M [--log L (--frame K | --frames A:B)] [--result R] [--local N] --out F.svg [options]",
+          desc, args, vm, ctx))
     return 0;
   if (vm.count("frame") && vm.count("frames")) throw UsageError("give at most one of --frame K or --frames A:B");
   const bool fused = vm["local-map"].as<bool>();

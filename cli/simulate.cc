@@ -2,17 +2,18 @@
 // along a driven path (odometry with drift), with the ideal or realistic sonar of
 // data/simulator.h and optional people as unmapped clutter.
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
 #include "data/rings.h"
 #include "data/simulator.h"
 #include "data/trajectory.h"
 #include "geometry/distances.h"
 #include "maps/feature_map.h"
 #include "maps/free_space.h"
-#include "cli/command.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -54,6 +55,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   std::uint64_t seed = 1;
   int random = 0, people = 0;
   po::options_description desc("echoloc simulate");
+  // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map to simulate in")
       ("poses", po::value<std::string>(), "independent scans at these truth poses: a JSON array of [x, y, theta]")
       ("random", po::value(&random), "or: N independent scans at poses drawn over the map's free space")
@@ -68,14 +70,19 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
       ("dropout", po::value<double>(), "override: probability an echo is missed")
       ("max-range", po::value<double>(), "override: metres (default 10)")
       ("out", po::value<std::string>(), "output sonar log (echoloc-log/1)");
+  // clang-format on
   po::variables_map vm;
-  if (!parse("echoloc simulate --map M (--poses P | --random N | --path W) [options] --out LOG", desc, args, vm, ctx)) return 0;
+  if (!parse("echoloc simulate --map M (--poses P | --random N | --path W) [options] --out LOG", desc, args, vm, ctx))
+    return 0;
   if (vm.count("poses") + vm.count("random") + vm.count("path") != 1)
     throw UsageError("give exactly one of --poses FILE, --random N or --path FILE");
-  if (vm.count("random") && (random < 1 || random > 1000000)) throw UsageError("--random must be between 1 and 1000000");
+  if (vm.count("random") && (random < 1 || random > 1000000))
+    throw UsageError("--random must be between 1 and 1000000");
   if (people < 0 || people > 10000) throw UsageError("--people must be between 0 and 10000");
-  if (model != "ideal" && model != "realistic") throw UsageError("--model must be ideal or realistic, not '" + model + "'");
-  if (odometry != "default" && odometry != "perfect") throw UsageError("--odometry must be default or perfect, not '" + odometry + "'");
+  if (model != "ideal" && model != "realistic")
+    throw UsageError("--model must be ideal or realistic, not '" + model + "'");
+  if (odometry != "default" && odometry != "perfect")
+    throw UsageError("--odometry must be default or perfect, not '" + odometry + "'");
   SimulatorConfig sim = model == "realistic" ? SimulatorConfig::realistic() : SimulatorConfig::ideal();
   if (vm.count("sigma")) sim.range_sigma = vm["sigma"].as<double>();
   if (vm.count("dropout")) sim.dropout = vm["dropout"].as<double>();
@@ -113,7 +120,8 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   } else {
     std::vector<Pose2> poses;
     if (vm.count("poses"))
-      for (const auto& p : read_points(vm["poses"].as<std::string>(), 3, "[x, y, theta]")) poses.push_back({p[0], p[1], p[2]});
+      for (const auto& p : read_points(vm["poses"].as<std::string>(), 3, "[x, y, theta]"))
+        poses.push_back({p[0], p[1], p[2]});
     for (int k = 0; k < random; ++k) poses.push_back(random_free_pose(map, rng));
     const Simulator simulator(scene, sim);
     log.sensors = ring;

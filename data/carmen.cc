@@ -1,7 +1,5 @@
 #include "data/carmen.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,14 +8,16 @@
 #include <numbers>
 #include <string_view>
 
+#include <zlib.h>
+
 #include "geometry/errors.h"
 
 namespace echoloc {
 namespace {
 
 constexpr double kDefaultFlaserMaxRange = 80.0;
-constexpr double kSaneTimestamp = 4.0e9;      // 2^32 ~ 4.295e9: wrapped negative times are above
-constexpr std::size_t kMaxBeams = 1000000;    // more beams than this in one scan is absurd
+constexpr double kSaneTimestamp = 4.0e9;    // 2^32 ~ 4.295e9: wrapped negative times are above
+constexpr std::size_t kMaxBeams = 1000000;  // more beams than this in one scan is absurd
 constexpr std::size_t kChunk = 1u << 16;
 
 std::string mib(std::size_t bytes) {
@@ -34,8 +34,7 @@ std::string shorten(std::string_view s) {
 // One line split into tokens, with the location for messages.
 class Line {
  public:
-  Line(std::string_view text, const std::string& source, std::size_t number)
-      : source_(source), number_(number) {
+  Line(std::string_view text, const std::string& source, std::size_t number) : source_(source), number_(number) {
     std::size_t i = 0;
     while (i < text.size()) {
       while (i < text.size() && is_space(text[i])) ++i;
@@ -81,8 +80,8 @@ class Line {
       fail(std::string("bad ") + what + " '" + shorten(s) + "' in field " + std::to_string(i + 1));
     }
     if (v == 0 || v > kMaxBeams) {
-      fail(std::string(what) + " " + std::to_string(v) + " in field " + std::to_string(i + 1) +
-           " is out of range 1.." + std::to_string(kMaxBeams));
+      fail(std::string(what) + " " + std::to_string(v) + " in field " + std::to_string(i + 1) + " is out of range 1.." +
+           std::to_string(kMaxBeams));
     }
     return v;
   }
@@ -169,9 +168,8 @@ class Parser {
     constexpr std::size_t kTail = 9;
     if (line.size() != 2 + n + kTail) {
       const std::size_t found = line.size() >= 2 + kTail ? line.size() - 2 - kTail : 0;
-      line.fail("expected " + std::to_string(n) + " ranges, found " + std::to_string(found) +
-                " (the line has " + std::to_string(line.size()) + " fields, expected " +
-                std::to_string(2 + n + kTail) + ")");
+      line.fail("expected " + std::to_string(n) + " ranges, found " + std::to_string(found) + " (the line has " +
+                std::to_string(line.size()) + " fields, expected " + std::to_string(2 + n + kTail) + ")");
     }
     LaserScan scan;
     scan.ranges.reserve(n);

@@ -9,8 +9,8 @@ namespace echoloc {
 std::vector<Observation> observations(const SonarLog& log, int first, int last) {
   const auto n = log.frames.size();
   if (first < 0 || first > last || static_cast<std::size_t>(last) >= n) {
-    throw InputError("frames " + std::to_string(first) + ":" + std::to_string(last) +
-                     " out of range: log has " + std::to_string(n) + " frames");
+    throw InputError("frames " + std::to_string(first) + ":" + std::to_string(last) + " out of range: log has " +
+                     std::to_string(n) + " frames");
   }
   const auto count = static_cast<std::size_t>(last - first + 1);
 
@@ -28,9 +28,8 @@ std::vector<Observation> observations(const SonarLog& log, int first, int last) 
   for (int k = first; k <= last; ++k) {
     const Frame& frame = log.frames[static_cast<std::size_t>(k)];
     if (frame.ranges.size() != log.sensors.size()) {
-      throw InputError("frame " + std::to_string(k) + ": ranges has " +
-                       std::to_string(frame.ranges.size()) + " entries, expected " +
-                       std::to_string(log.sensors.size()) + " (one per sensor)");
+      throw InputError("frame " + std::to_string(k) + ": ranges has " + std::to_string(frame.ranges.size()) +
+                       " entries, expected " + std::to_string(log.sensors.size()) + " (one per sensor)");
     }
     const Pose2 robot = to_last.compose(frame.odom);  // robot at k, in the robot frame at `last`
     for (std::size_t i = 0; i < frame.ranges.size(); ++i) {

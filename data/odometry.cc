@@ -55,8 +55,10 @@ Pose2 measure_increment(const Pose2& delta, const OdometryConfig& c, std::mt1993
   const double rv = c.rotation_sigma * c.rotation_sigma;
   const double bias = 0.5 * c.curvature_bias * trans;  // half before, half after the translation
   const double t_m = trans * (1.0 + c.translation_scale) + c.translation_sigma * std::sqrt(dist) * v.normal(0);
-  const double r1_m = rot1 * (1.0 + c.rotation_scale) + bias + std::sqrt(rv * std::abs(rot1) + half_heading_var) * v.normal(2);
-  const double r2_m = rot2 * (1.0 + c.rotation_scale) + bias + std::sqrt(rv * std::abs(rot2) + half_heading_var) * v.normal(4);
+  const double r1_m =
+      rot1 * (1.0 + c.rotation_scale) + bias + std::sqrt(rv * std::abs(rot1) + half_heading_var) * v.normal(2);
+  const double r2_m =
+      rot2 * (1.0 + c.rotation_scale) + bias + std::sqrt(rv * std::abs(rot2) + half_heading_var) * v.normal(4);
   return {t_m * std::cos(r1_m), t_m * std::sin(r1_m), wrap_angle(r1_m + r2_m)};
 }
 

@@ -46,7 +46,6 @@ Pose2 measure_increment(const Pose2& delta, const OdometryConfig& config, std::m
 
 // Odometry poses for the true poses: the start pose (see start_at_truth), then each frame the
 // previous odometry pose composed with the measured increment. Draws truth.size() - 1 numbers.
-std::vector<Pose2> integrate_odometry(std::span<const Pose2> truth, const OdometryConfig& config,
-                                      std::mt19937_64& rng);
+std::vector<Pose2> integrate_odometry(std::span<const Pose2> truth, const OdometryConfig& config, std::mt19937_64& rng);
 
 }  // namespace echoloc

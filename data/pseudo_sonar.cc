@@ -80,13 +80,15 @@ void hear(const ScanPoints& laser, const std::vector<ScanCluster>& clusters, con
       const Eigen::Vector2d to_centre = cluster.circle->centre - o;
       const double r = to_centre.norm() - cluster.circle->radius;
       if (r > 0.0)
-        nearest.offer(PseudoEchoKind::Cylinder, o + to_centre.normalized() * r, to_centre, r, c.cylinder_beta, c.max_range);
+        nearest.offer(PseudoEchoKind::Cylinder, o + to_centre.normalized() * r, to_centre, r, c.cylinder_beta,
+                      c.max_range);
     } else if (const auto fragment = straight_fragment(laser, cluster, c.scan)) {
       plane(fragment->first, fragment->second);
     } else if (cluster.last - cluster.first + 1 >= c.min_clutter_points &&
                (laser.points[cluster.last] - laser.points[cluster.first]).norm() <= c.clutter_max_size) {
       for (int i = cluster.first; i <= cluster.last; ++i)
-        point_target(PseudoEchoKind::Clutter, laser.points[i], c.clutter_beta, std::min(c.max_range, c.clutter_max_range));
+        point_target(PseudoEchoKind::Clutter, laser.points[i], c.clutter_beta,
+                     std::min(c.max_range, c.clutter_max_range));
     }
   }
 }
@@ -95,12 +97,18 @@ void hear(const ScanPoints& laser, const std::vector<ScanCluster>& clusters, con
 
 const char* to_string(PseudoEchoKind k) {
   switch (k) {
-    case PseudoEchoKind::None: return "none";
-    case PseudoEchoKind::Plane: return "plane";
-    case PseudoEchoKind::Corner: return "corner";
-    case PseudoEchoKind::Edge: return "edge";
-    case PseudoEchoKind::Cylinder: return "cylinder";
-    case PseudoEchoKind::Clutter: return "clutter";
+    case PseudoEchoKind::None:
+      return "none";
+    case PseudoEchoKind::Plane:
+      return "plane";
+    case PseudoEchoKind::Corner:
+      return "corner";
+    case PseudoEchoKind::Edge:
+      return "edge";
+    case PseudoEchoKind::Cylinder:
+      return "cylinder";
+    case PseudoEchoKind::Clutter:
+      return "clutter";
   }
   return "?";
 }
@@ -114,7 +122,8 @@ void PseudoSonarConfig::validate() const {
     require(b > 0.0 && b < std::numbers::pi, "cone widths must be in (0, 180) degrees");
   require(min_range >= 0.0 && max_range > min_range, "0 <= min_range < max_range required");
   require(edge_max_range > 0.0 && clutter_max_range > 0.0, "edge_max_range and clutter_max_range must be > 0");
-  require(min_clutter_points >= 1 && clutter_max_size >= 0.0, "min_clutter_points >= 1 and clutter_max_size >= 0 required");
+  require(min_clutter_points >= 1 && clutter_max_size >= 0.0,
+          "min_clutter_points >= 1 and clutter_max_size >= 0 required");
   require(laser_max_range > 0.0, "laser_max_range must be > 0");
   require(range_sigma >= 0.0 && range_sigma_per_metre >= 0.0, "range noise must be >= 0");
 }
@@ -163,7 +172,8 @@ SonarLog pseudo_sonar_log(const CarmenLog& carmen, std::span<const Pose2> ring, 
   const double fov_to = first.start_angle + double(first.ranges.size() - 1) * first.angular_resolution;
   SonarLog log;
   for (int i : sensors_in_view(ring, first.start_angle, fov_to, c)) log.sensors.push_back(ring[i]);
-  if (log.sensors.empty()) throw ConfigError("pseudo-sonar: no sensor of the ring has its cone inside the laser's field of view");
+  if (log.sensors.empty())
+    throw ConfigError("pseudo-sonar: no sensor of the ring has its cone inside the laser's field of view");
   log.min_range = c.min_range;
   log.max_range = c.max_range;
 
@@ -176,7 +186,8 @@ SonarLog pseudo_sonar_log(const CarmenLog& carmen, std::span<const Pose2> ring, 
     frame.t = scans[k]->t;
     frame.odom = odom[k];
     frame.truth = truth[k];
-    for (const PseudoEcho& e : pseudo_echoes(laser_points(*scans[k], Pose2{}, 0.0, c.laser_max_range), log.sensors, c, rng)) {
+    for (const PseudoEcho& e :
+         pseudo_echoes(laser_points(*scans[k], Pose2{}, 0.0, c.laser_max_range), log.sensors, c, rng)) {
       frame.ranges.push_back(e.range);
       if (counts) ++counts->by_kind[static_cast<std::size_t>(e.kind)];
     }

@@ -58,15 +58,15 @@ struct PseudoSonarConfig {
   // Full cone widths per kind of target (as SimulatorConfig::realistic()).
   double plane_beta = 30.0 * kDeg, corner_beta = 40.0 * kDeg, edge_beta = 15.0 * kDeg;
   double cylinder_beta = 30.0 * kDeg, clutter_beta = 30.0 * kDeg;
-  double view_beta = 30.0 * kDeg;  // must lie inside the laser's view for a sensor to be kept
-  double edge_max_range = 5.0;   // metres: edges are weak
-  int min_clutter_points = 3;    // smaller clusters are laser noise (mixed pixels at depth jumps)
-  double clutter_max_size = 0.6; // metres: larger unstructured clusters are silent
-  double clutter_max_range = 5.0; // metres: diffuse echoes are weak
+  double view_beta = 30.0 * kDeg;             // must lie inside the laser's view for a sensor to be kept
+  double edge_max_range = 5.0;                // metres: edges are weak
+  int min_clutter_points = 3;                 // smaller clusters are laser noise (mixed pixels at depth jumps)
+  double clutter_max_size = 0.6;              // metres: larger unstructured clusters are silent
+  double clutter_max_range = 5.0;             // metres: diffuse echoes are weak
   double min_range = 0.15, max_range = 10.0;  // metres, the sonar's limits
-  double laser_max_range = 50.0;  // metres: laser readings at or beyond (or the scan's max) are no return
+  double laser_max_range = 50.0;              // metres: laser readings at or beyond (or the scan's max) are no return
   double range_sigma = 0.0, range_sigma_per_metre = 0.01;  // added noise, metres and per metre
-  ScanLinesConfig scan;           // how the laser scan is cut into structure
+  ScanLinesConfig scan;                                    // how the laser scan is cut into structure
 
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;
@@ -79,7 +79,7 @@ const char* to_string(PseudoEchoKind k);
 struct PseudoEcho {
   std::optional<double> range;  // reported (noisy, clamped); nullopt = no echo
   PseudoEchoKind kind = PseudoEchoKind::None;
-  double true_range = 0.0;      // before noise
+  double true_range = 0.0;                          // before noise
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // reflection point, robot frame
 };
 

@@ -1,6 +1,5 @@
 #include "data/simulator.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -33,20 +32,25 @@ Eigen::AlignedBox2d sector_box(const Eigen::Vector2d& s, double theta, double ha
 }
 
 void check_probability(double p, const std::string& name) {
-  if (!(p >= 0.0 && p <= 1.0)) throw ConfigError("simulator: " + name + " = " + std::to_string(p) + " is not a probability in [0, 1]");
+  if (!(p >= 0.0 && p <= 1.0))
+    throw ConfigError("simulator: " + name + " = " + std::to_string(p) + " is not a probability in [0, 1]");
 }
 
 void check_response(const EchoResponse& r, const std::string& name) {
-  if (!(r.beta >= 0.0 && r.beta < 2.0 * kPi)) throw ConfigError("simulator: " + name + ".beta must be in [0, 2 pi) (0 = model.beta)");
-  if (!(r.max_range >= 0.0) || !std::isfinite(r.max_range)) throw ConfigError("simulator: " + name + ".max_range must be >= 0 (0 = model.max_range)");
+  if (!(r.beta >= 0.0 && r.beta < 2.0 * kPi))
+    throw ConfigError("simulator: " + name + ".beta must be in [0, 2 pi) (0 = model.beta)");
+  if (!(r.max_range >= 0.0) || !std::isfinite(r.max_range))
+    throw ConfigError("simulator: " + name + ".max_range must be >= 0 (0 = model.max_range)");
   check_probability(r.miss, name + ".miss");
 }
 
 void validate(const SimulatorConfig& c) {
-  if (!(c.model.beta > 0.0 && c.model.beta < 2.0 * kPi)) throw ConfigError("simulator: model.beta must be in (0, 2 pi)");
+  if (!(c.model.beta > 0.0 && c.model.beta < 2.0 * kPi))
+    throw ConfigError("simulator: model.beta must be in (0, 2 pi)");
   if (!(c.model.min_range >= 0.0 && c.model.max_range > c.model.min_range && std::isfinite(c.model.max_range)))
     throw ConfigError("simulator: need 0 <= model.min_range < model.max_range (finite)");
-  if (!(c.range_sigma >= 0.0) || !std::isfinite(c.range_sigma)) throw ConfigError("simulator: range_sigma must be >= 0");
+  if (!(c.range_sigma >= 0.0) || !std::isfinite(c.range_sigma))
+    throw ConfigError("simulator: range_sigma must be >= 0");
   if (!(c.range_sigma_per_metre >= 0.0) || !std::isfinite(c.range_sigma_per_metre))
     throw ConfigError("simulator: range_sigma_per_metre must be >= 0");
   check_probability(c.dropout, "dropout");
@@ -90,7 +94,7 @@ std::optional<RayHit> cast_ray(const Scene& world, const Eigen::Vector2d& s, con
     if (t.type == TargetType::Plane) {
       const Eigen::Vector2d e = t.b - t.a, w = t.a - s;
       const double den = d.x() * e.y() - d.y() * e.x();  // cross(d, e)
-      if (std::abs(den) < 1e-12) continue;                // parallel
+      if (std::abs(den) < 1e-12) continue;               // parallel
       const double tt = (w.x() * e.y() - w.y() * e.x()) / den;
       const double u = (w.x() * d.y() - w.y() * d.x()) / den;
       if (u >= 0.0 && u <= 1.0 && tt > 0.0) hit = tt;
@@ -135,10 +139,14 @@ double Variates::normal(std::uint64_t stream) const {
 
 const EchoResponse& SimulatorConfig::response(TargetType t) const {
   switch (t) {
-    case TargetType::Plane: return plane;
-    case TargetType::Corner: return corner;
-    case TargetType::Edge: return edge;
-    case TargetType::Cylinder: return cylinder;
+    case TargetType::Plane:
+      return plane;
+    case TargetType::Corner:
+      return corner;
+    case TargetType::Edge:
+      return edge;
+    case TargetType::Cylinder:
+      return cylinder;
   }
   return plane;
 }
@@ -171,10 +179,14 @@ SimulatorConfig SimulatorConfig::realistic() {
 
 const char* to_string(EchoKind k) {
   switch (k) {
-    case EchoKind::None: return "none";
-    case EchoKind::Direct: return "direct";
-    case EchoKind::Multipath: return "multipath";
-    case EchoKind::Crosstalk: return "crosstalk";
+    case EchoKind::None:
+      return "none";
+    case EchoKind::Direct:
+      return "direct";
+    case EchoKind::Multipath:
+      return "multipath";
+    case EchoKind::Crosstalk:
+      return "crosstalk";
   }
   return "?";
 }
@@ -374,9 +386,8 @@ std::vector<std::optional<double>> Simulator::scan(std::span<const Pose2> ring, 
   return ranges;
 }
 
-std::vector<std::optional<double>> simulate_scan(const Scene& scene, std::span<const Pose2> ring,
-                                                 const Pose2& robot, const SimulatorConfig& config,
-                                                 std::mt19937_64& rng) {
+std::vector<std::optional<double>> simulate_scan(const Scene& scene, std::span<const Pose2> ring, const Pose2& robot,
+                                                 const SimulatorConfig& config, std::mt19937_64& rng) {
   return Simulator(scene, config).scan(ring, robot, rng);
 }
 

@@ -44,13 +44,14 @@
 // simulator did (first echo, one cone `model.beta` for every target type, constant Gaussian
 // noise `range_sigma`, drop-outs `dropout`). SimulatorConfig::ideal() is that configuration,
 // SimulatorConfig::realistic() switches everything on with the values documented there.
-#include <Eigen/Geometry>
 #include <cstdint>
 #include <numbers>
 #include <optional>
 #include <random>
 #include <span>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "geometry/pose2.h"
 #include "geometry/scene.h"
@@ -125,15 +126,15 @@ const char* to_string(EchoKind k);
 
 // One sensor's outcome, with what produced it (for tests and evaluation).
 struct SimulatedEcho {
-  std::optional<double> range;  // what the sensor reports: noisy, clamped; nullopt = no echo
-  EchoKind kind = EchoKind::None;  // what produced the range (also set when it was dropped)
-  double true_range = 0.0;      // noise-free range of that echo
-  int target = -1;              // Direct / Multipath: index in Simulator::scene(); else -1
-  int mirror = -1;              // Multipath: the plane the pulse bounced off
-  int source_sensor = -1;       // Crosstalk: the sensor whose ping was heard
+  std::optional<double> range;                       // what the sensor reports: noisy, clamped; nullopt = no echo
+  EchoKind kind = EchoKind::None;                    // what produced the range (also set when it was dropped)
+  double true_range = 0.0;                           // noise-free range of that echo
+  int target = -1;                                   // Direct / Multipath: index in Simulator::scene(); else -1
+  int mirror = -1;                                   // Multipath: the plane the pulse bounced off
+  int source_sensor = -1;                            // Crosstalk: the sensor whose ping was heard
   Eigen::Vector2d point = Eigen::Vector2d::Zero();   // Direct / Multipath: reflection point on `target`
   Eigen::Vector2d bounce = Eigen::Vector2d::Zero();  // Multipath: where the pulse met `mirror`
-  bool dropped = false;         // an echo was there but lost to `dropout`
+  bool dropped = false;                              // an echo was there but lost to `dropout`
 };
 
 // The simulated world (map + clutter) and the configuration, built once for many scans.
@@ -149,10 +150,8 @@ class Simulator {
 
   // One scan: element i for sensor i of `ring` (robot-frame poses), robot at `robot`. Draws
   // exactly ring.size() numbers from rng.
-  std::vector<SimulatedEcho> scan_detailed(std::span<const Pose2> ring, const Pose2& robot,
-                                           std::mt19937_64& rng) const;
-  std::vector<std::optional<double>> scan(std::span<const Pose2> ring, const Pose2& robot,
-                                          std::mt19937_64& rng) const;
+  std::vector<SimulatedEcho> scan_detailed(std::span<const Pose2> ring, const Pose2& robot, std::mt19937_64& rng) const;
+  std::vector<std::optional<double>> scan(std::span<const Pose2> ring, const Pose2& robot, std::mt19937_64& rng) const;
 
  private:
   SimulatorConfig config_;
@@ -163,18 +162,17 @@ class Simulator {
 
 // One scan: ranges[i] for sensor i of `ring` (robot-frame poses), robot at `robot`. Builds a
 // Simulator per call (with clutter that rebuilds the world's index: prefer Simulator then).
-std::vector<std::optional<double>> simulate_scan(const Scene& scene, std::span<const Pose2> ring,
-                                                 const Pose2& robot, const SimulatorConfig& config,
-                                                 std::mt19937_64& rng);
+std::vector<std::optional<double>> simulate_scan(const Scene& scene, std::span<const Pose2> ring, const Pose2& robot,
+                                                 const SimulatorConfig& config, std::mt19937_64& rng);
 
 // ------------------------------------------------------------------------------- clutter
 
 struct PeopleConfig {
-  double radius = 0.2;           // metres: a person as a cylinder
-  double spacing = 0.6;          // minimum distance between two people's centres
-  double wall_clearance = 0.3;   // minimum gap between a person's surface and a map wall or cylinder
-  double keep_clear = 0.6;       // minimum distance from a centre to the `keep_clear` path
-  int max_attempts = 10000;      // rejection-sampling budget; fewer people come back if exceeded
+  double radius = 0.2;          // metres: a person as a cylinder
+  double spacing = 0.6;         // minimum distance between two people's centres
+  double wall_clearance = 0.3;  // minimum gap between a person's surface and a map wall or cylinder
+  double keep_clear = 0.6;      // minimum distance from a centre to the `keep_clear` path
+  int max_attempts = 10000;     // rejection-sampling budget; fewer people come back if exceeded
 };
 
 // `count` people as cylinders, uniform over the `free` boxes (a box chosen with probability

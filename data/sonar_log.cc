@@ -8,12 +8,12 @@
 namespace echoloc {
 namespace {
 
-using json_support::Fields;
-using json_support::Json;
-using json_support::OrderedJson;
 using json_support::describe;
 using json_support::fail;
+using json_support::Fields;
+using json_support::Json;
 using json_support::number_text;
+using json_support::OrderedJson;
 
 constexpr const char* kFormat = "echoloc-log/1";
 
@@ -39,14 +39,13 @@ const Json& section(const Fields& top, const char* key, const char* what, std::s
   if (!v->is_array()) top.fail(name + " must be an array, got " + describe(*v));
   if (v->empty()) top.fail(name + " is empty: a log needs at least one " + what);
   if (v->size() > limit) {
-    top.fail(name + " has " + std::to_string(v->size()) + " entries, more than the limit of " +
-             std::to_string(limit));
+    top.fail(name + " has " + std::to_string(v->size()) + " entries, more than the limit of " + std::to_string(limit));
   }
   return *v;
 }
 
-Frame parse_frame(const Json& j, const std::string& source, std::size_t index, const SonarLog& log,
-                  double previous_t, const LogLimits& limits) {
+Frame parse_frame(const Json& j, const std::string& source, std::size_t index, const SonarLog& log, double previous_t,
+                  const LogLimits& limits) {
   const Fields f(j, source, "frame " + std::to_string(index));
   Frame frame;
   frame.t = f.number("t");
@@ -60,8 +59,8 @@ Frame parse_frame(const Json& j, const std::string& source, std::size_t index, c
   if (!ranges) f.fail("\"ranges\" is missing");
   if (!ranges->is_array()) f.fail("\"ranges\" must be an array, got " + describe(*ranges));
   if (ranges->size() != log.sensors.size()) {
-    f.fail("ranges has " + std::to_string(ranges->size()) + (ranges->size() == 1 ? " entry" : " entries") + ", expected " +
-           std::to_string(log.sensors.size()) + " (one per sensor)");
+    f.fail("ranges has " + std::to_string(ranges->size()) + (ranges->size() == 1 ? " entry" : " entries") +
+           ", expected " + std::to_string(log.sensors.size()) + " (one per sensor)");
   }
   frame.ranges.reserve(ranges->size());
   for (std::size_t i = 0; i < ranges->size(); ++i) {
@@ -94,8 +93,7 @@ std::string dump(const OrderedJson& j) { return j.dump(-1, ' ', false, OrderedJs
 }  // namespace
 
 SonarLog parse_log(std::string_view text, const std::string& source, const LogLimits& limits) {
-  const Json root = json_support::parse(text, source, limits.max_bytes,
-                                        {{"sensors", "sensor"}, {"frames", "frame"}});
+  const Json root = json_support::parse(text, source, limits.max_bytes, {{"sensors", "sensor"}, {"frames", "frame"}});
   if (!root.is_object()) fail(source, "", "top level must be a JSON object, got " + describe(root));
   json_support::check_format(root, source, kFormat);
   const Fields top(root, source, "");
@@ -105,16 +103,16 @@ SonarLog parse_log(std::string_view text, const std::string& source, const LogLi
   log.sensors.reserve(sensors.size());
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     const Fields s(sensors[i], source, "sensor " + std::to_string(i));
-    log.sensors.push_back({coordinate(s, s.number("x"), "\"x\"", limits),
-                           coordinate(s, s.number("y"), "\"y\"", limits), s.number("theta")});
+    log.sensors.push_back({coordinate(s, s.number("x"), "\"x\"", limits), coordinate(s, s.number("y"), "\"y\"", limits),
+                           s.number("theta")});
   }
 
   log.min_range = top.number_or("min_range", 0.0);
   if (log.min_range < 0.0) top.fail("\"min_range\" = " + number_text(log.min_range) + " is negative");
   log.max_range = top.number("max_range");
   if (!(log.max_range > log.min_range)) {
-    top.fail("\"max_range\" = " + number_text(log.max_range) + " must be greater than \"min_range\" = " +
-             number_text(log.min_range));
+    top.fail("\"max_range\" = " + number_text(log.max_range) +
+             " must be greater than \"min_range\" = " + number_text(log.min_range));
   }
   if (log.max_range > limits.max_range_limit) {
     top.fail("\"max_range\" = " + number_text(log.max_range) + " exceeds the limit of " +
@@ -167,8 +165,6 @@ std::string to_json(const SonarLog& log) {
   return out;
 }
 
-void write_log(const SonarLog& log, const std::string& path) {
-  json_support::write_file(path, to_json(log));
-}
+void write_log(const SonarLog& log, const std::string& path) { json_support::write_file(path, to_json(log)); }
 
 }  // namespace echoloc

@@ -13,9 +13,9 @@ namespace echoloc {
 
 struct Frame {
   double t = 0.0;
-  Pose2 odom;                                // pose by odometry, in the odometry frame
-  std::vector<std::optional<double>> ranges; // one per sensor; nullopt = no echo
-  std::optional<Pose2> truth;                // never read by relocation
+  Pose2 odom;                                 // pose by odometry, in the odometry frame
+  std::vector<std::optional<double>> ranges;  // one per sensor; nullopt = no echo
+  std::optional<Pose2> truth;                 // never read by relocation
 };
 
 struct SonarLog {

@@ -19,8 +19,7 @@ Trajectory drive_path(std::span<const Eigen::Vector2d> waypoints, const PathConf
   check_positive(config.spacing, "spacing");
   check_positive(config.speed, "speed");
   check_positive(config.turn_rate, "turn_rate");
-  if (!(config.turn_step >= 0.0) || !std::isfinite(config.turn_step))
-    throw ConfigError("path: turn_step must be >= 0");
+  if (!(config.turn_step >= 0.0) || !std::isfinite(config.turn_step)) throw ConfigError("path: turn_step must be >= 0");
   if (waypoints.size() < 2) throw ConfigError("path: need at least two waypoints");
   for (std::size_t k = 1; k < waypoints.size(); ++k)
     if (!((waypoints[k] - waypoints[k - 1]).norm() > 1e-9))

@@ -1,11 +1,12 @@
 #pragma once
 // Simulated runs: true poses driving a polyline of waypoints, and a SonarLog of those poses
 // with noisy odometry (data/odometry.h) and simulated scans (data/simulator.h).
-#include <Eigen/Core>
 #include <numbers>
 #include <random>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "data/odometry.h"
 #include "data/simulator.h"

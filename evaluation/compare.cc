@@ -45,12 +45,17 @@ std::string comparison_table(const MethodRun& search, const MethodRun& mcl) {
          row("top-3 success", cell("%.1f %%", pct(a.top3, a.segments)), cell("%.1f %%", pct(b.top3, b.segments))) +
          row("CPU per segment, median", cell("%.1f ms", a.median_cpu_ms), cell("%.1f ms", b.median_cpu_ms)) +
          row("CPU in all", cell("%.2f s", a.total_cpu_ms / 1000.0), cell("%.2f s", b.total_cpu_ms / 1000.0)) +
-         "  CPU ratio (mcl / search) " + cell("%.1fx", a.total_cpu_ms > 0 ? b.total_cpu_ms / a.total_cpu_ms : NAN) + "\n";
+         "  CPU ratio (mcl / search) " + cell("%.1fx", a.total_cpu_ms > 0 ? b.total_cpu_ms / a.total_cpu_ms : NAN) +
+         "\n";
 }
 
 nlohmann::json mcl_json_extras(const MethodRun& mcl, const MclConfig& c) {
-  return {{"method", "mcl"}, {"particles", c.particles}, {"kld", c.kld}, {"particle_updates", mcl.particle_updates},
-          {"table_build_ms", mcl.setup_ms}, {"table_bytes", mcl.table_bytes}};
+  return {{"method", "mcl"},
+          {"particles", c.particles},
+          {"kld", c.kld},
+          {"particle_updates", mcl.particle_updates},
+          {"table_build_ms", mcl.setup_ms},
+          {"table_bytes", mcl.table_bytes}};
 }
 
 }  // namespace echoloc

@@ -2,9 +2,10 @@
 // The search and the Monte Carlo localization baseline (baselines/mcl/) scored side by side by
 // one yardstick (evaluation/evaluate.h): the filter as a SegmentMethod, each method's run, and
 // the comparison as text and JSON.
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "baselines/mcl/mcl.h"
 #include "data/sonar_log.h"
@@ -20,7 +21,7 @@ struct MethodRun {
   std::string name;
   std::vector<SegmentOutcome> outcomes;
   EvaluationSummary summary;
-  double setup_ms = 0.0;          // per-map precomputation (index, table), not in cpu_ms
+  double setup_ms = 0.0;           // per-map precomputation (index, table), not in cpu_ms
   long long particle_updates = 0;  // MCL only
   std::size_t table_bytes = 0;     // MCL only
 };

@@ -39,7 +39,9 @@ std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog
                                      const SegmentObserver& observer) {
   if (config.window < 1 || config.stride < 1) throw ConfigError("window and stride must be at least 1");
   const int frames = static_cast<int>(log.frames.size());
-  if (config.window > frames) throw ConfigError("window " + std::to_string(config.window) + " exceeds the log's " + std::to_string(frames) + " frames");
+  if (config.window > frames)
+    throw ConfigError("window " + std::to_string(config.window) + " exceeds the log's " + std::to_string(frames) +
+                      " frames");
   std::vector<SegmentOutcome> out;
   for (int last = config.window - 1; last < frames; last += config.stride) {
     const std::optional<Pose2>& truth = log.frames[last].truth;
@@ -132,16 +134,31 @@ nlohmann::json summary_json(const EvaluationSummary& s, const std::vector<Segmen
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json segs = nlohmann::json::array();
   for (const SegmentOutcome& o : outcomes)
-    segs.push_back({{"first", o.first}, {"last", o.last}, {"solutions", o.solutions}, {"correct_rank", o.correct_rank},
-                    {"position_error", num(o.position_error)}, {"heading_error", num(o.heading_error)},
-                    {"elapsed_ms", o.elapsed_ms}, {"cpu_ms", o.cpu_ms}, {"complete", o.complete}});
-  return {{"segments", s.segments}, {"top1", s.top1}, {"top3", s.top3},
-          {"top1_rate", s.segments ? double(s.top1) / s.segments : 0.0}, {"top3_rate", s.segments ? double(s.top3) / s.segments : 0.0},
-          {"no_solution", s.no_solution}, {"incomplete", s.incomplete},
-          {"median_position_error", num(s.median_position_error)}, {"median_heading_error", num(s.median_heading_error)},
-          {"median_solutions", num(s.median_solutions)}, {"mean_solutions", s.mean_solutions},
-          {"median_ms", num(s.median_ms)}, {"p95_ms", num(s.p95_ms)},
-          {"median_cpu_ms", num(s.median_cpu_ms)}, {"total_cpu_ms", s.total_cpu_ms}, {"per_segment", segs}};
+    segs.push_back({{"first", o.first},
+                    {"last", o.last},
+                    {"solutions", o.solutions},
+                    {"correct_rank", o.correct_rank},
+                    {"position_error", num(o.position_error)},
+                    {"heading_error", num(o.heading_error)},
+                    {"elapsed_ms", o.elapsed_ms},
+                    {"cpu_ms", o.cpu_ms},
+                    {"complete", o.complete}});
+  return {{"segments", s.segments},
+          {"top1", s.top1},
+          {"top3", s.top3},
+          {"top1_rate", s.segments ? double(s.top1) / s.segments : 0.0},
+          {"top3_rate", s.segments ? double(s.top3) / s.segments : 0.0},
+          {"no_solution", s.no_solution},
+          {"incomplete", s.incomplete},
+          {"median_position_error", num(s.median_position_error)},
+          {"median_heading_error", num(s.median_heading_error)},
+          {"median_solutions", num(s.median_solutions)},
+          {"mean_solutions", s.mean_solutions},
+          {"median_ms", num(s.median_ms)},
+          {"p95_ms", num(s.p95_ms)},
+          {"median_cpu_ms", num(s.median_cpu_ms)},
+          {"total_cpu_ms", s.total_cpu_ms},
+          {"per_segment", segs}};
 }
 
 }  // namespace echoloc

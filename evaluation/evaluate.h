@@ -4,9 +4,10 @@
 // method is any callable giving a RelocationResult for frames first..last (the search of
 // relocation/relocate.h, or a baseline), so methods are scored by one yardstick.
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "data/sonar_log.h"
 #include "pipeline/segment_relocation.h"
@@ -15,19 +16,19 @@
 namespace echoloc {
 
 struct EvaluationConfig {
-  int window = 1;                  // W frames per segment (1: single scans)
-  int stride = 1;                  // S frames between segment ends
-  double success_xy = 0.10;        // metres: a solution this close to the truth is correct
+  int window = 1;                                         // W frames per segment (1: single scans)
+  int stride = 1;                                         // S frames between segment ends
+  double success_xy = 0.10;                               // metres: a solution this close to the truth is correct
   double success_theta = 5.0 * std::numbers::pi / 180.0;  // radians
 };
 
 struct SegmentOutcome {
   int first = 0, last = 0;
   int solutions = 0;
-  int correct_rank = 0;  // 1-based rank of the first correct solution, 0 if none
+  int correct_rank = 0;                          // 1-based rank of the first correct solution, 0 if none
   double position_error = 0, heading_error = 0;  // of the top solution (NaN if none)
-  double elapsed_ms = 0;  // wall-clock time of the method's call
-  double cpu_ms = 0;      // CPU time of the process during the call (all threads)
+  double elapsed_ms = 0;                         // wall-clock time of the method's call
+  double cpu_ms = 0;                             // CPU time of the process during the call (all threads)
   bool complete = true;
   RelocationResult result;  // what the method returned (for reports)
 };

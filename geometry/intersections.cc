@@ -16,8 +16,8 @@ Intersections intersect(const Line& l1, const Line& l2) {
 
 Intersections intersect(const Line& l, const Circle& c, double slack) {
   Intersections out;
-  const double d = l.n.dot(c.centre) - l.c;            // signed distance centre -> line
-  const Eigen::Vector2d foot = c.centre - d * l.n;     // closest point of the line
+  const double d = l.n.dot(c.centre) - l.c;         // signed distance centre -> line
+  const Eigen::Vector2d foot = c.centre - d * l.n;  // closest point of the line
   const double h2 = c.radius * c.radius - d * d;
   if (h2 < 0.0) {
     if (std::abs(d) - c.radius <= slack) out.add(foot);
@@ -37,14 +37,17 @@ Intersections intersect(const Circle& c1, const Circle& c2, double slack) {
   if (dist < 1e-12) return out;  // concentric: none or infinitely many
   const Eigen::Vector2d u = d / dist;
   const double outside = dist - c1.radius - c2.radius;           // > 0: circles apart
-  const double inside = std::abs(c1.radius - c2.radius) - dist;   // > 0: one inside the other
+  const double inside = std::abs(c1.radius - c2.radius) - dist;  // > 0: one inside the other
   if (outside > 0.0 || inside > 0.0) {
     if (std::max(outside, inside) > slack) return out;
     // Midpoint of the two closest points, measured along u from c1.
     double along;
-    if (outside > 0.0) along = 0.5 * (dist + c1.radius - c2.radius);
-    else if (c1.radius > c2.radius) along = 0.5 * (dist + c1.radius + c2.radius);
-    else along = 0.5 * (dist - c1.radius - c2.radius);
+    if (outside > 0.0)
+      along = 0.5 * (dist + c1.radius - c2.radius);
+    else if (c1.radius > c2.radius)
+      along = 0.5 * (dist + c1.radius + c2.radius);
+    else
+      along = 0.5 * (dist - c1.radius - c2.radius);
     out.add(c1.centre + along * u);
     return out;
   }

@@ -1,6 +1,5 @@
 #include "geometry/junction.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>

@@ -3,9 +3,10 @@
 // pass through) it. A sector is free when both walls bounding it reflect into it (their free
 // sides face it). A free sector under 180 degrees makes the point a concave corner seen from
 // inside that sector; one over 180 degrees makes it a convex edge.
-#include <Eigen/Core>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "geometry/target.h"
 

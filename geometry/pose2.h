@@ -1,7 +1,8 @@
 #pragma once
 // Rigid 2-D poses (x, y, theta), angles in radians, counter-clockwise (REP 103).
-#include <Eigen/Core>
 #include <span>
+
+#include <Eigen/Core>
 
 namespace echoloc {
 

@@ -15,12 +15,11 @@
 namespace echoloc {
 namespace {
 
-constexpr double kEchoClearance = 0.01;   // the last 1 cm of an echo path is not tested
+constexpr double kEchoClearance = 0.01;  // the last 1 cm of an echo path is not tested
 constexpr int kMaxCellsPerAxis = 1024;
 
 // Liang-Barsky: does segment pq touch the closed box?
-bool segment_touches_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
-                         const Eigen::AlignedBox2d& box) {
+bool segment_touches_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::AlignedBox2d& box) {
   double t0 = 0.0, t1 = 1.0;
   const Eigen::Vector2d d = q - p;
   for (int k = 0; k < 2; ++k) {
@@ -68,8 +67,10 @@ int sector_of(const Eigen::Vector2d& v) { return sector_at(pseudo_angle(v)); }  
 Eigen::Vector2d direction_at(double t) {
   const int q = std::min(3, static_cast<int>(t));
   const double f = t - q;
-  const Eigen::Vector2d d = q == 0 ? Eigen::Vector2d(1 - f, f) : q == 1 ? Eigen::Vector2d(-f, 1 - f)
-                          : q == 2 ? Eigen::Vector2d(-(1 - f), -f) : Eigen::Vector2d(f, -(1 - f));
+  const Eigen::Vector2d d = q == 0   ? Eigen::Vector2d(1 - f, f)
+                            : q == 1 ? Eigen::Vector2d(-f, 1 - f)
+                            : q == 2 ? Eigen::Vector2d(-(1 - f), -f)
+                                     : Eigen::Vector2d(f, -(1 - f));
   return d.normalized();
 }
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -199,15 +200,17 @@ struct Scene::Index {
       const Target& t = targets[k];
       auto add = [&](int c) { entries.emplace_back(c, k); };
       if (t.type == TargetType::Plane) {
-        for_cells(target_box(t),
-                  [&](Eigen::AlignedBox2d b) {
-                    b.min().array() -= 1e-9;
-                    b.max().array() += 1e-9;
-                    return segment_touches_box(t.a, t.b, b);
-                  },
-                  add);
+        for_cells(
+            target_box(t),
+            [&](Eigen::AlignedBox2d b) {
+              b.min().array() -= 1e-9;
+              b.max().array() += 1e-9;
+              return segment_touches_box(t.a, t.b, b);
+            },
+            add);
       } else {
-        for_cells(target_box(t), [](const Eigen::AlignedBox2d&) { return true; }, add);
+        for_cells(
+            target_box(t), [](const Eigen::AlignedBox2d&) { return true; }, add);
       }
     }
     std::sort(entries.begin(), entries.end());
@@ -251,8 +254,9 @@ struct Scene::Index {
       box.min().array() -= kViewRadius;
       box.max().array() += kViewRadius;
       near.clear();
-      for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
-                [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
+      for_cells(
+          box, [](const Eigen::AlignedBox2d&) { return true; },
+          [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
       std::sort(near.begin(), near.end());
       near.erase(std::unique(near.begin(), near.end()), near.end());
       for (int o : near) {
@@ -315,8 +319,9 @@ struct Scene::Index {
     Eigen::AlignedBox2d box(t.a);
     box.min().array() -= kJunctionTolerance;
     box.max().array() += kJunctionTolerance;
-    for_cells(box, [](const Eigen::AlignedBox2d&) { return true; },
-              [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
+    for_cells(
+        box, [](const Eigen::AlignedBox2d&) { return true; },
+        [&](int c) { near.insert(near.end(), items.begin() + start[c], items.begin() + start[c + 1]); });
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
     std::vector<Target> walls;
@@ -348,9 +353,12 @@ Prediction Scene::predict(const Pose2& sensor, int target, const SonarModel& mod
   const Eigen::Vector2d s = sensor.translation();
   Prediction p = target_geometry(s, index_->targets[target]);
   if (!p.visible()) return p;
-  if (!in_cone(sensor.theta, p.theta_t, model.beta)) p.visibility = Visibility::OutOfCone;
-  else if (p.range < model.min_range || p.range > model.max_range) p.visibility = Visibility::OutOfRange;
-  else if (occluded(s, p.point, target)) p.visibility = Visibility::Occluded;
+  if (!in_cone(sensor.theta, p.theta_t, model.beta))
+    p.visibility = Visibility::OutOfCone;
+  else if (p.range < model.min_range || p.range > model.max_range)
+    p.visibility = Visibility::OutOfRange;
+  else if (occluded(s, p.point, target))
+    p.visibility = Visibility::Occluded;
   return p;
 }
 
@@ -388,7 +396,8 @@ bool Scene::occluded(const Eigen::Vector2d& from, const Eigen::Vector2d& to, int
 }
 
 void Scene::query(const Eigen::AlignedBox2d& box, std::vector<int>& out) const {
-  query_cells(box, [](const Eigen::AlignedBox2d&) { return true; }, out);
+  query_cells(
+      box, [](const Eigen::AlignedBox2d&) { return true; }, out);
 }
 
 void Scene::query(const Eigen::AlignedBox2d& box, const Eigen::Vector2d& centre, double r0, double r1,
@@ -410,8 +419,9 @@ template <class Keep>
 void Scene::query_cells(const Eigen::AlignedBox2d& box, Keep keep, std::vector<int>& out) const {
   const Index& ix = *index_;
   const std::size_t first = out.size();
-  ix.for_full_cells(box, keep,
-                    [&](int c) { out.insert(out.end(), ix.items.begin() + ix.start[c], ix.items.begin() + ix.start[c + 1]); });
+  ix.for_full_cells(box, keep, [&](int c) {
+    out.insert(out.end(), ix.items.begin() + ix.start[c], ix.items.begin() + ix.start[c + 1]);
+  });
   std::sort(out.begin() + first, out.end());
   out.erase(std::unique(out.begin() + first, out.end()), out.end());
 }

@@ -3,9 +3,10 @@
 // (exact CGAL predicates over a uniform grid, so a query visits only the cells it crosses) and
 // box queries for the candidate targets of a return. Built once per map and shared read-only
 // by many relocations (all members are const and thread-safe).
-#include <Eigen/Geometry>
 #include <memory>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "geometry/sonar_model.h"
 

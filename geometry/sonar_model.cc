@@ -13,10 +13,10 @@ using detail::orientation;
 bool in_sector(const Eigen::Vector2d& p, const Sector& sec, const Eigen::Vector2d& s) {
   const int turn = orientation(Eigen::Vector2d::Zero(), sec.from, sec.to);
   const int of = orientation(p, p + sec.from, s), ot = orientation(p, p + sec.to, s);
-  if (turn > 0) return of > 0 && ot < 0;                     // under 180 degrees
-  if (turn < 0) return !(ot >= 0 && of <= 0);                // over 180: not in the complement
-  if (sec.from.dot(sec.to) < 0.0) return of > 0;             // exactly 180: a half-plane
-  return !(of == 0 && (s - p).dot(sec.from) > 0.0);          // 360: all but the ray itself
+  if (turn > 0) return of > 0 && ot < 0;             // under 180 degrees
+  if (turn < 0) return !(ot >= 0 && of <= 0);        // over 180: not in the complement
+  if (sec.from.dot(sec.to) < 0.0) return of > 0;     // exactly 180: a half-plane
+  return !(of == 0 && (s - p).dot(sec.from) > 0.0);  // 360: all but the ray itself
 }
 
 bool in_wedge(const Target& t, const Eigen::Vector2d& s) {
@@ -30,13 +30,20 @@ bool in_wedge(const Target& t, const Eigen::Vector2d& s) {
 
 const char* to_string(Visibility v) {
   switch (v) {
-    case Visibility::Visible: return "visible";
-    case Visibility::WrongSide: return "wrong side";
-    case Visibility::OffSegment: return "off segment";
-    case Visibility::InsideTarget: return "inside target";
-    case Visibility::OutOfCone: return "out of cone";
-    case Visibility::OutOfRange: return "out of range";
-    case Visibility::Occluded: return "occluded";
+    case Visibility::Visible:
+      return "visible";
+    case Visibility::WrongSide:
+      return "wrong side";
+    case Visibility::OffSegment:
+      return "off segment";
+    case Visibility::InsideTarget:
+      return "inside target";
+    case Visibility::OutOfCone:
+      return "out of cone";
+    case Visibility::OutOfRange:
+      return "out of range";
+    case Visibility::Occluded:
+      return "occluded";
   }
   return "?";
 }
@@ -57,8 +64,7 @@ Prediction reflection(const Eigen::Vector2d& s, const Target& t) {
     case TargetType::Plane: {
       // Specular: the echo comes from the foot of the perpendicular, on a reflecting face.
       const int side = orientation(t.a, t.b, s);
-      if (side == 0 || (t.free_side == FreeSide::Left && side < 0) ||
-          (t.free_side == FreeSide::Right && side > 0)) {
+      if (side == 0 || (t.free_side == FreeSide::Left && side < 0) || (t.free_side == FreeSide::Right && side > 0)) {
         p.visibility = Visibility::WrongSide;
         return p;
       }

@@ -8,8 +8,9 @@
 // sensor is on a reflecting side of the target (a plane's free side, a corner's or edge's free
 // wedge), the range is within the sensor's limits, and no wall or cylinder is in the way
 // (occlusion: see Scene).
-#include <Eigen/Core>
 #include <numbers>
+
+#include <Eigen/Core>
 
 #include "geometry/pose2.h"
 #include "geometry/target.h"
@@ -18,8 +19,8 @@ namespace echoloc {
 
 struct SonarModel {
   double beta = 50.0 * std::numbers::pi / 180.0;  // visibility angle, full width (Eq. 3.2)
-  double min_range = 0.0;                          // metres; returns below are not sensed
-  double max_range = 10.0;                         // metres; from the log in practice
+  double min_range = 0.0;                         // metres; returns below are not sensed
+  double max_range = 10.0;                        // metres; from the log in practice
 };
 
 enum class Visibility {
@@ -35,8 +36,8 @@ enum class Visibility {
 const char* to_string(Visibility v);
 
 struct Prediction {
-  double range = 0.0;    // predicted range R_hat
-  double theta_t = 0.0;  // bearing of the reflection point from the sensor (Eq. 3.2)
+  double range = 0.0;                               // predicted range R_hat
+  double theta_t = 0.0;                             // bearing of the reflection point from the sensor (Eq. 3.2)
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // reflection point on the target
   Visibility visibility = Visibility::Visible;
   bool visible() const { return visibility == Visibility::Visible; }

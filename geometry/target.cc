@@ -4,10 +4,14 @@ namespace echoloc {
 
 const char* to_string(TargetType t) {
   switch (t) {
-    case TargetType::Plane: return "plane";
-    case TargetType::Corner: return "corner";
-    case TargetType::Edge: return "edge";
-    case TargetType::Cylinder: return "cylinder";
+    case TargetType::Plane:
+      return "plane";
+    case TargetType::Corner:
+      return "corner";
+    case TargetType::Edge:
+      return "edge";
+    case TargetType::Cylinder:
+      return "cylinder";
   }
   return "?";
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Sonar targets (thesis section 3.1): planes are line segments, corners and edges are points,
 // cylinders are circles. Geometry only; ids, names and files belong to maps/.
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace echoloc {
 

@@ -14,7 +14,8 @@ void LocalMapConfig::validate() const {
   const auto finite = [](double v) { return std::isfinite(v); };
   require(finite(beta) && beta > 0.0 && beta < std::numbers::pi, "beta must be in (0, pi) radians");
   require(finite(range_tolerance) && range_tolerance > 0.0, "range_tolerance must be > 0 (metres)");
-  require(finite(range_tolerance_per_metre) && range_tolerance_per_metre >= 0.0, "range_tolerance_per_metre must be >= 0");
+  require(finite(range_tolerance_per_metre) && range_tolerance_per_metre >= 0.0,
+          "range_tolerance_per_metre must be >= 0");
   require(finite(drift_per_metre) && drift_per_metre >= 0.0, "drift_per_metre must be >= 0");
   require(finite(max_range) && max_range > 0.0, "max_range must be > 0 (metres)");
   require(finite(min_pair_baseline) && min_pair_baseline > 0.0, "min_pair_baseline must be > 0 (metres)");

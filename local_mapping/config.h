@@ -13,9 +13,9 @@ struct LocalMapConfig {
   // A return is consistent with a feature when its range is within this tolerance of the
   // feature's predicted range: range_tolerance + range_tolerance_per_metre * R
   // + drift_per_metre * (odometry path from the return's frame to the last frame), metres.
-  double range_tolerance = 0.04;           // > 0
-  double range_tolerance_per_metre = 0.01; // >= 0, sonar noise grows with range
-  double drift_per_metre = 0.02;           // >= 0, odometry drift grows with distance travelled
+  double range_tolerance = 0.04;            // > 0
+  double range_tolerance_per_metre = 0.01;  // >= 0, sonar noise grows with range
+  double drift_per_metre = 0.02;            // >= 0, odometry drift grows with distance travelled
   // Returns beyond this range are not fused (metres, > 0): long sonar paths are mostly
   // multipath or misses.
   double max_range = 8.0;

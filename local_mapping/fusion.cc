@@ -1,9 +1,10 @@
 #include "local_mapping/fusion.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include <Eigen/Dense>
 
 namespace echoloc::fusion {
 

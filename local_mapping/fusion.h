@@ -13,8 +13,9 @@
 // all the returns that agree with it. Which of the models the returns agree on classifies the
 // target: returns from sensors moving along a wall share a tangent but no common point; the
 // circles of a corner approached from several places meet in one point but share no tangent.
-#include <Eigen/Core>
 #include <span>
+
+#include <Eigen/Core>
 
 namespace echoloc::fusion {
 

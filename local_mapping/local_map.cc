@@ -194,7 +194,8 @@ class Builder {
     int votes = 0;
     const auto point_votes = [&](int k) { votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius); };
     if (h.plane) {
-      near_by_sector.near_axis(h.line.n, config_.beta, [&](int k) { votes += fusion::agrees(h.line, rays_[k], cos_half_); });
+      near_by_sector.near_axis(h.line.n, config_.beta,
+                               [&](int k) { votes += fusion::agrees(h.line, rays_[k], cos_half_); });
     } else if (const Eigen::Vector2d to = h.p - rays_[h.pair[0]].s; to.norm() > near_reach_) {
       // The near rays' sensors lie within near_reach_ of the pair's first, so the direction
       // from any of them to the point is within asin(near_reach_ / |to|) of `to`: only axes

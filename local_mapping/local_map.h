@@ -32,9 +32,9 @@
 namespace echoloc {
 
 struct LocalFeature {
-  Target target;             // in the robot frame at the segment's last frame
-  std::vector<int> support;  // indices of the observations it explains
-  double rms = 0.0;          // range residual over the support, metres
+  Target target;                // in the robot frame at the segment's last frame
+  std::vector<int> support;     // indices of the observations it explains
+  double rms = 0.0;             // range residual over the support, metres
   double sigma_position = 0.0;  // 1-sigma: a plane's offset, a point's larger axis (metres)
   double sigma_angle = 0.0;     // 1-sigma of a plane's direction (radians; 0 for points)
 };

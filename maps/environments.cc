@@ -30,9 +30,7 @@ V mm(const V& p) { return {round_to(p.x(), 1000.0), round_to(p.y(), 1000.0)}; }
 class Rng {
  public:
   explicit Rng(std::uint32_t seed) : engine_(seed) {}
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * (static_cast<double>(engine_()) / 4294967296.0);
-  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(engine_()) / 4294967296.0); }
   double cm(double lo, double hi) { return round_to(uniform(lo, hi), 100.0); }
   bool chance(double p) { return uniform(0.0, 1.0) < p; }
 
@@ -252,9 +250,12 @@ std::vector<std::string> environment_names() {
 Environment make_environment(const std::string& name) {
   using Generator = Environment (*)();
   static const std::pair<const char*, Generator> kGenerators[] = {
-      {"box", environments::box},           {"museum", environments::museum},
-      {"building1", environments::building1}, {"building5", environments::building5},
-      {"lobby7", environments::lobby7},     {"infinite_corridor", environments::infinite_corridor},
+      {"box", environments::box},
+      {"museum", environments::museum},
+      {"building1", environments::building1},
+      {"building5", environments::building5},
+      {"lobby7", environments::lobby7},
+      {"infinite_corridor", environments::infinite_corridor},
   };
   for (const auto& [n, make] : kGenerators)
     if (name == n) return make();
@@ -280,15 +281,15 @@ Environment museum() {
   // diagonal wall. s runs counter-clockwise along each wall.
   b.room({V(0, 0), V(10, 0), V(10, 9.2), V(9.2, 10), V(0, 10)},
          {
-             {recess(1.3, 1.8, 0.35)},                          // south: main entrance doors, x 1.3-3.1
-             {recess(6.4, 0.9, 0.25)},                          // east: service door, y 6.4-7.3
-             {},                                                // the diagonal
+             {recess(1.3, 1.8, 0.35)},                              // south: main entrance doors, x 1.3-3.1
+             {recess(6.4, 0.9, 0.25)},                              // east: service door, y 6.4-7.3
+             {},                                                    // the diagonal
              {pilaster(2.25, 0.5, 0.2), pilaster(5.65, 0.5, 0.2)},  // north: pilasters at x 6.7, 3.3
-             {recess(4.6, 2.4, 0.3)},                           // west: display niche, y 3.0-5.4
+             {recess(4.6, 2.4, 0.3)},                               // west: display niche, y 3.0-5.4
          });
-  b.box_obstacle(V(4.2, 1.0), V(5.8, 1.6));            // long case near the entrance
-  b.box_obstacle(V(8.4, 4.1), V(9.0, 5.9));            // wall case, 1 m off the east wall
-  b.box_obstacle(V(1.0, 7.8), V(1.8, 8.6));            // square plinth
+  b.box_obstacle(V(4.2, 1.0), V(5.8, 1.6));             // long case near the entrance
+  b.box_obstacle(V(8.4, 4.1), V(9.0, 5.9));             // wall case, 1 m off the east wall
+  b.box_obstacle(V(1.0, 7.8), V(1.8, 8.6));             // square plinth
   b.rotated_box_obstacle(V(5.0, 8.3), 1.4, 0.6, 25.0);  // a case set at an angle
   for (const V& c : {V(3.3, 3.3), V(6.7, 3.3), V(3.3, 6.7), V(6.7, 6.7)}) b.cylinder(c, 0.28);
   b.free_box(V(0, 0), V(10, 10));
@@ -353,8 +354,8 @@ Environment building5() {
   std::vector<Notch> south = lay_out_bays(L, fixed, south_rng, style, 0.6);
   // North wall (x = 62 - s): a lounge 6 m wide and 2.6 m deep at x 28-34 with a door in its
   // back wall and two columns standing in it; door recesses elsewhere, no pilasters.
-  std::vector<Notch> north = lay_out(L, {opening(L - 34.0, 6.0, 2.6, {}, {recess(2.0, 1.6, 0.3)}, {})}, north_rng,
-                                     style);
+  std::vector<Notch> north =
+      lay_out(L, {opening(L - 34.0, 6.0, 2.6, {}, {recess(2.0, 1.6, 0.3)}, {})}, north_rng, style);
   Builder b("building5");
   b.room({V(0, 0), V(L, 0), V(L, W), V(0, W)},
          {
@@ -439,8 +440,8 @@ Environment infinite_corridor() {
   std::vector<Notch> north = lay_out(L, std::move(north_fixed), north_rng, style);
   // East end: a T-junction with a 3 m cross corridor, 8 m each way (towards buildings 6 and 16,
   // not modelled further).
-  const Notch east_end = opening(0.0, W, 3.0, {corridor(0.0, 3.0, 8.0)}, {recess(0.9, 1.2, 0.3)},
-                                 {corridor(0.0, 3.0, 8.0)});
+  const Notch east_end =
+      opening(0.0, W, 3.0, {corridor(0.0, 3.0, 8.0)}, {recess(0.9, 1.2, 0.3)}, {corridor(0.0, 3.0, 8.0)});
   Builder b("infinite_corridor");
   b.room({V(0, 0), V(L, 0), V(L, W), V(0, W)}, {south, {east_end}, north, {}});
   for (const double x : {5.0, 10.0, 15.0})

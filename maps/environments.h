@@ -7,22 +7,23 @@
 // Everything is deterministic (explicit tables and fixed seeds with a portable uniform draw), and
 // coordinates are rounded to the millimetre, so the JSON form is reproducible; the shipped copies
 // are maps/environments/<name>.json (see maps/environments/README.md).
-#include <Eigen/Geometry>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "maps/feature_map.h"
 
 namespace echoloc {
 
 struct Environment {
-  FeatureMap map;                         // name = the environment's name
+  FeatureMap map;  // name = the environment's name
   // Boxes covering the space a robot can stand in: first the main room or corridor, then the
   // openings off it (side corridors, lobbies, alcoves, vestibules; shallow door recesses are left
   // out). Boxes differ widely in area and may hold obstacles and pilasters: a pose sampler should
   // weight them by area and must reject poses near walls or outside the free polygon.
   std::vector<Eigen::AlignedBox2d> free;
-  std::string description;                // what the map approximates, in a sentence or three
+  std::string description;  // what the map approximates, in a sentence or three
 };
 
 // "box", "museum", "building1", "building5", "lobby7", "infinite_corridor".

@@ -83,8 +83,8 @@ std::size_t explained_points(std::span<const ScanPoints> scans, const FeatureMap
       grid.visit(Eigen::AlignedBox2d(p, p), [&](int i) {
         if (hit) return;
         const Target& t = map.features[i].target;
-        const double d = t.type == TargetType::Plane ? point_segment_distance(p, t.a, t.b)
-                                                     : std::abs((p - t.a).norm() - t.radius);
+        const double d =
+            t.type == TargetType::Plane ? point_segment_distance(p, t.a, t.b) : std::abs((p - t.a).norm() - t.radius);
         hit = d <= tolerance;
       });
       explained += hit;
@@ -107,7 +107,8 @@ void ExtractConfig::validate() const {
   require(min_wall_length >= 0.0, "min_wall_length must be >= 0");
   require(both_sides >= 0.0 && both_sides <= 0.5, "both_sides must be in [0, 0.5]");
   require(junction_distance >= 0.0, "junction_distance must be >= 0");
-  require(min_junction_angle > 0.0 && min_junction_angle <= std::numbers::pi / 2, "min_junction_angle must be in (0, 90] degrees");
+  require(min_junction_angle > 0.0 && min_junction_angle <= std::numbers::pi / 2,
+          "min_junction_angle must be in (0, 90] degrees");
   require(cylinder_distance > 0.0, "cylinder_distance must be > 0");
   require(min_jamb_scans >= 0 && min_point_scans >= 1, "min_jamb_scans >= 0 and min_point_scans >= 1 required");
   require(point_distance > 0.0 && point_distance < kExtractCell, "point_distance must be in (0, 1) metres");

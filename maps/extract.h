@@ -43,22 +43,22 @@ namespace echoloc {
 
 struct ExtractConfig {
   static constexpr double kDeg = std::numbers::pi / 180.0;
-  ScanLinesConfig scan;               // step 1
-  double merge_angle = 3.0 * kDeg;    // step 2
-  double merge_distance = 0.06;       // metres
-  double merge_gap = 0.25;            // metres: a doorway (0.8 m or more) stays open
-  double duplicate_distance = 0.15;   // metres: parallel walls overlapping this close are one
-  int min_scans = 3;                  // step 3
-  double min_wall_length = 0.40;      // metres
-  double both_sides = 0.10;           // step 4: share of a wall's scans
-  double junction_distance = 0.30;    // step 5, metres
+  ScanLinesConfig scan;              // step 1
+  double merge_angle = 3.0 * kDeg;   // step 2
+  double merge_distance = 0.06;      // metres
+  double merge_gap = 0.25;           // metres: a doorway (0.8 m or more) stays open
+  double duplicate_distance = 0.15;  // metres: parallel walls overlapping this close are one
+  int min_scans = 3;                 // step 3
+  double min_wall_length = 0.40;     // metres
+  double both_sides = 0.10;          // step 4: share of a wall's scans
+  double junction_distance = 0.30;   // step 5, metres
   double min_junction_angle = 30.0 * kDeg;
-  double point_distance = 0.15;       // step 6, metres
-  int min_jamb_scans = 2;             // (0: every free wall end is an edge)
+  double point_distance = 0.15;  // step 6, metres
+  int min_jamb_scans = 2;        // (0: every free wall end is an edge)
   int min_point_scans = 3;
-  double cylinder_distance = 0.10;    // step 7, metres
+  double cylinder_distance = 0.10;  // step 7, metres
   int min_cylinder_scans = 4;
-  double fit_distance = 0.05;         // step 8, metres
+  double fit_distance = 0.05;  // step 8, metres
 
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;
@@ -66,10 +66,10 @@ struct ExtractConfig {
 
 struct ExtractStats {
   std::size_t scans = 0, points = 0;
-  std::size_t pieces = 0, circles = 0;          // detections in single scans (step 1)
+  std::size_t pieces = 0, circles = 0;           // detections in single scans (step 1)
   std::size_t walls_merged = 0, walls_kept = 0;  // after step 2, after step 3
   std::size_t cylinders_merged = 0, cylinders_kept = 0;
-  std::size_t explained = 0;                     // points within fit_distance (step 8)
+  std::size_t explained = 0;  // points within fit_distance (step 8)
 
   double explained_fraction() const { return points ? double(explained) / double(points) : 0.0; }
 };

@@ -13,12 +13,12 @@
 namespace echoloc {
 namespace {
 
-using json_support::Fields;
-using json_support::Json;
-using json_support::OrderedJson;
 using json_support::describe;
 using json_support::fail;
+using json_support::Fields;
+using json_support::Json;
 using json_support::number_text;
+using json_support::OrderedJson;
 using json_support::quote;
 
 constexpr const char* kFormat = "echoloc-map/1";
@@ -51,8 +51,7 @@ FeatureId parse_id(const Fields& f) {
   f.fail("\"id\" must be an integer or a string, got " + describe(*id));
 }
 
-Feature parse_feature(const Json& j, const std::string& source, std::size_t index,
-                      const MapLimits& limits) {
+Feature parse_feature(const Json& j, const std::string& source, std::size_t index, const MapLimits& limits) {
   const Fields f(j, source, "feature " + std::to_string(index));
   const Json* type = f.get("type");
   if (!type) f.fail("\"type\" is missing");
@@ -144,8 +143,8 @@ void check_duplicate_planes(const FeatureMap& map, const std::string& source) {
     const Cells ca = touched(t.a), cb = touched(t.b);
     for (int u = 0; u < ca.n; ++u) {
       for (int v = 0; v < cb.n; ++v) {
-        const auto [first, last] = seen.equal_range(make_key(ca.cell[static_cast<std::size_t>(u)],
-                                                             cb.cell[static_cast<std::size_t>(v)]));
+        const auto [first, last] =
+            seen.equal_range(make_key(ca.cell[static_cast<std::size_t>(u)], cb.cell[static_cast<std::size_t>(v)]));
         for (auto it = first; it != last; ++it) {
           const Target& o = map.features[it->second].target;
           if ((near(t.a, o.a) && near(t.b, o.b)) || (near(t.a, o.b) && near(t.b, o.a))) {
@@ -179,8 +178,8 @@ FeatureMap parse_map(std::string_view text, const std::string& source, const Map
   if (!features->is_array()) top.fail("\"features\" must be an array, got " + describe(*features));
   if (features->empty()) top.fail("\"features\" is empty: a map needs at least one feature");
   if (features->size() > limits.max_features) {
-    top.fail("\"features\" has " + std::to_string(features->size()) +
-             " features, more than the limit of " + std::to_string(limits.max_features));
+    top.fail("\"features\" has " + std::to_string(features->size()) + " features, more than the limit of " +
+             std::to_string(limits.max_features));
   }
   map.features.reserve(features->size());
   for (std::size_t i = 0; i < features->size(); ++i) {
@@ -195,9 +194,7 @@ FeatureMap read_map(const std::string& path, const MapLimits& limits) {
 }
 
 std::string to_json(const FeatureMap& map) {
-  const auto dump = [](const OrderedJson& j) {
-    return j.dump(-1, ' ', false, OrderedJson::error_handler_t::replace);
-  };
+  const auto dump = [](const OrderedJson& j) { return j.dump(-1, ' ', false, OrderedJson::error_handler_t::replace); };
   std::string out = "{\n  \"format\": \"" + std::string(kFormat) + "\",\n";
   out += "  \"name\": " + dump(map.name) + ",\n";
   out += "  \"features\": [";
@@ -229,9 +226,7 @@ std::string to_json(const FeatureMap& map) {
   return out;
 }
 
-void write_map(const FeatureMap& map, const std::string& path) {
-  json_support::write_file(path, to_json(map));
-}
+void write_map(const FeatureMap& map, const std::string& path) { json_support::write_file(path, to_json(map)); }
 
 Scene make_scene(const FeatureMap& map) {
   std::vector<Target> targets;

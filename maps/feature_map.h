@@ -28,9 +28,9 @@ struct FeatureMap {
 
 // Limits on what a reader accepts, so absurd input fails fast instead of exhausting memory.
 struct MapLimits {
-  std::size_t max_bytes = 64u << 20;      // file size
+  std::size_t max_bytes = 64u << 20;  // file size
   std::size_t max_features = 200000;
-  double max_coordinate = 1.0e6;          // metres, |x| and |y|
+  double max_coordinate = 1.0e6;  // metres, |x| and |y|
 };
 
 // Parses `text`; `source` names the input in error messages (usually the path).

@@ -1,7 +1,8 @@
 #include "maps/fit.h"
 
-#include <Eigen/Dense>
 #include <cmath>
+
+#include <Eigen/Dense>
 
 namespace echoloc {
 

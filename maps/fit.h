@@ -11,9 +11,10 @@
 //
 // Circles are fitted algebraically (Kasa: x^2 + y^2 + D x + E y + F = 0 by linear least squares)
 // and refined geometrically by Gauss-Newton on the residuals |p - c| - r.
-#include <Eigen/Core>
 #include <optional>
 #include <span>
+
+#include <Eigen/Core>
 
 namespace echoloc {
 

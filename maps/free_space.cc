@@ -72,9 +72,10 @@ bool walls_closed(const FeatureMap& map, double tolerance) {
   return true;
 }
 
-FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double cell, double clearance,
-                   bool inside, std::size_t max_cells) {
-  if (!(cell > 0.0) || !(clearance >= 0.0) || box.isEmpty()) throw ConfigError("free_grid: need cell > 0, clearance >= 0 and a box");
+FreeGrid free_grid(const FeatureMap& map, const Eigen::AlignedBox2d& box, double cell, double clearance, bool inside,
+                   std::size_t max_cells) {
+  if (!(cell > 0.0) || !(clearance >= 0.0) || box.isEmpty())
+    throw ConfigError("free_grid: need cell > 0, clearance >= 0 and a box");
   FreeGrid g;
   g.origin = box.min();
   g.cell = cell;

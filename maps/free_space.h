@@ -4,10 +4,11 @@
 // crosses the walls an odd number of times (inside the outer boundary, outside every obstacle)
 // and it keeps a clearance from every wall and cylinder. Used to draw robot poses for
 // simulation and tests.
-#include <Eigen/Geometry>
 #include <cstdint>
 #include <random>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "geometry/pose2.h"
 #include "maps/feature_map.h"
@@ -18,8 +19,7 @@ bool is_free(const FeatureMap& map, const Eigen::Vector2d& p, double clearance);
 
 // A pose drawn uniformly over the map's free space (heading uniform too). Throws InputError if
 // `attempts` draws in the bounding box find no free point (an open or tiny map).
-Pose2 random_free_pose(const FeatureMap& map, std::mt19937_64& rng, double clearance = 0.45,
-                       int attempts = 100000);
+Pose2 random_free_pose(const FeatureMap& map, std::mt19937_64& rng, double clearance = 0.45, int attempts = 100000);
 
 // True if every wall's two ends meet another wall's end (within `tolerance`): the walls form
 // closed polygons, and is_free's crossing rule means inside and outside. Maps extracted from

@@ -94,8 +94,7 @@ class Builder final : public nlohmann::json_sax<Json> {
     return true;
   }
 
-  bool parse_error(std::size_t position, const std::string&,
-                   const nlohmann::detail::exception& ex) override {
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
     std::string what = ex.what();
     Problem problem;
     if (ex.id == 406) {  // nlohmann::out_of_range: a number too large for a double
@@ -176,10 +175,10 @@ class Builder final : public nlohmann::json_sax<Json> {
   std::initializer_list<Section> sections_;
   std::vector<Json*> stack_;
   Json* pending_ = nullptr;
-  int section_ = -1;    // the section of the current top-level key
-  bool inside_ = false; // inside that section's array
-  long count_ = 0;      // elements of the section started so far
-  bool open_ = false;   // the last element is a container still open
+  int section_ = -1;     // the section of the current top-level key
+  bool inside_ = false;  // inside that section's array
+  long count_ = 0;       // elements of the section started so far
+  bool open_ = false;    // the last element is a container still open
 };
 
 }  // namespace
@@ -227,16 +226,16 @@ void write_file(const std::string& path, const std::string& text) {
   if (out) out.close();
   if (!out) {
     const int e = errno;
-    throw Error(one_line(display_name(path) + ": cannot write: " +
-                         (e ? std::strerror(e) : "output error")));
+    throw Error(one_line(display_name(path) + ": cannot write: " + (e ? std::strerror(e) : "output error")));
   }
 }
 
 Json parse(std::string_view text, const std::string& source, std::size_t max_bytes,
            std::initializer_list<Section> sections) {
   if (text.size() > max_bytes) {
-    fail(source, "", "input is " + std::to_string(text.size()) +
-                         " bytes, larger than the limit of " + std::to_string(max_bytes) + " bytes");
+    fail(source, "",
+         "input is " + std::to_string(text.size()) + " bytes, larger than the limit of " + std::to_string(max_bytes) +
+             " bytes");
   }
   Builder builder(sections);
   const bool ok = Json::sax_parse(text.begin(), text.end(), &builder);
@@ -255,11 +254,11 @@ Json parse(std::string_view text, const std::string& source, std::size_t max_byt
     const std::size_t nl = at == 0 ? std::string_view::npos : text.rfind('\n', at - 1);
     const std::size_t column = nl == std::string_view::npos ? at + 1 : at - nl;
     // nlohmann reads a NUL byte as the end of the input; say what is really there.
-    const std::string detail = at < text.size() && text[at] == '\0' ? "a NUL byte (not allowed in JSON text)" : problem.detail;
+    const std::string detail =
+        at < text.size() && text[at] == '\0' ? "a NUL byte (not allowed in JSON text)" : problem.detail;
     fail(source, builder.where(),
-         "not JSON: " + problem.kind + " at byte " + std::to_string(byte) + " (line " +
-             std::to_string(line) + ", column " + std::to_string(column) + ")" +
-             (detail.empty() ? "" : ": " + detail));
+         "not JSON: " + problem.kind + " at byte " + std::to_string(byte) + " (line " + std::to_string(line) +
+             ", column " + std::to_string(column) + ")" + (detail.empty() ? "" : ": " + detail));
   }
   return std::move(builder.root);
 }
@@ -303,16 +302,23 @@ std::string key_name(std::string_view key) {
 
 std::string describe(const Json& v) {
   switch (v.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return v.get<bool>() ? "true" : "false";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return v.get<bool>() ? "true" : "false";
     case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned: return v.dump();
-    case Json::value_t::number_float: return number_text(v.get<double>());
-    case Json::value_t::string: return "string " + quote(v.get_ref<const std::string&>());
+    case Json::value_t::number_unsigned:
+      return v.dump();
+    case Json::value_t::number_float:
+      return number_text(v.get<double>());
+    case Json::value_t::string:
+      return "string " + quote(v.get_ref<const std::string&>());
     case Json::value_t::array:
       return "an array of " + std::to_string(v.size()) + (v.size() == 1 ? " element" : " elements");
-    case Json::value_t::object: return "an object";
-    default: return v.type_name();
+    case Json::value_t::object:
+      return "an object";
+    default:
+      return v.type_name();
   }
 }
 

@@ -27,8 +27,7 @@ struct Section {
 
 // Throws InputError("<source>: <where>: <problem>"); control characters are escaped so the
 // message is always one line.
-[[noreturn]] void fail(const std::string& source, const std::string& where,
-                       const std::string& problem);
+[[noreturn]] void fail(const std::string& source, const std::string& where, const std::string& problem);
 
 // The whole file; rejects a file larger than max_bytes (before reading it when its size is
 // known), a directory, or one that cannot be opened or read.

@@ -4,9 +4,10 @@
 // cluster whose running mean lies within `radius`, or starts one; a cluster counts the distinct
 // scans that saw it, so what is seen again and again (structure) stands out from what is not
 // (people, noise).
-#include <Eigen/Core>
 #include <algorithm>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "maps/segment_grid.h"
 

@@ -66,7 +66,8 @@ std::vector<LinePiece> pieces_of(Points p, int first, int last, const ScanLinesC
   // Merge: adjacent pieces whose union fits within the tolerance.
   for (std::size_t m = 0; m + 1 < out.size();) {
     const Moments both = fit(p, out[m].first, out[m + 1].last);
-    if (out[m + 1].last - out[m].first >= 2 && max_residual(p, out[m].first, out[m + 1].last, both) <= c.split_tolerance) {
+    if (out[m + 1].last - out[m].first >= 2 &&
+        max_residual(p, out[m].first, out[m + 1].last, both) <= c.split_tolerance) {
       out[m].last = out[m + 1].last;
       out.erase(out.begin() + static_cast<long>(m) + 1);
     } else {
@@ -133,7 +134,8 @@ Eigen::Vector2d end_beyond(const ScanPoints& s, const LinePiece& piece, int i, i
   if (inner == i) return foot;
   const Eigen::Vector2d o = s.origin(i), u = s.points[i] - o, v = s.points[inner] - o;
   const double half = 0.5 * std::atan2(cross(v, u), v.dot(u));  // from the inner beam on, half a step more
-  const Eigen::Vector2d w(std::cos(half) * u.x() - std::sin(half) * u.y(), std::sin(half) * u.x() + std::cos(half) * u.y());
+  const Eigen::Vector2d w(std::cos(half) * u.x() - std::sin(half) * u.y(),
+                          std::sin(half) * u.x() + std::cos(half) * u.y());
   const Eigen::Vector2d d = piece.b - piece.a;
   const double denom = cross(w, d);
   if (std::abs(denom) < 1e-12) return foot;

@@ -28,12 +28,13 @@
 //     circle fits within circle_tolerance (radius in [min_radius, max_radius], centre beyond the
 //     arc from the sensor) better than a line (line rms over twice the circle rms, some point
 //     beyond split_tolerance of the line): a pillar, a bin or a leg. It gets no pieces.
-#include <Eigen/Core>
 #include <cstdint>
 #include <numbers>
 #include <optional>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "maps/fit.h"
 
@@ -41,16 +42,16 @@ namespace echoloc {
 
 struct ScanLinesConfig {
   static constexpr double kDeg = std::numbers::pi / 180.0;
-  double break_distance = 0.10;        // metres
-  double break_angle = 10.0 * kDeg;    // lambda
-  double split_tolerance = 0.04;       // metres: laser noise (1 cm) and wall texture
+  double break_distance = 0.10;      // metres
+  double break_angle = 10.0 * kDeg;  // lambda
+  double split_tolerance = 0.04;     // metres: laser noise (1 cm) and wall texture
   int min_points = 5;
-  double min_length = 0.20;            // metres
-  double min_turn = 30.0 * kDeg;       // a vertex turns at least this much
-  double max_vertex_gap = 0.30;        // metres
+  double min_length = 0.20;       // metres
+  double min_turn = 30.0 * kDeg;  // a vertex turns at least this much
+  double max_vertex_gap = 0.30;   // metres
   int min_circle_points = 5;
   double min_radius = 0.05, max_radius = 0.60;  // metres
-  double circle_tolerance = 0.015;     // metres, rms
+  double circle_tolerance = 0.015;              // metres, rms
 
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;
@@ -58,7 +59,7 @@ struct ScanLinesConfig {
 
 // The points of one scan, in beam order (counter-clockwise for a laser), in one frame.
 struct ScanPoints {
-  std::vector<Eigen::Vector2d> origins;   // where each point was sensed from; one entry: all
+  std::vector<Eigen::Vector2d> origins;  // where each point was sensed from; one entry: all
   std::vector<Eigen::Vector2d> points;
   // 1: beams without a return precede point i (may be empty); an extra last entry: they follow
   // the last point.
@@ -69,7 +70,8 @@ struct ScanPoints {
 };
 
 struct LinePiece {
-  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();  // the first and last points' feet on the fitted line (beam order)
+  Eigen::Vector2d a = Eigen::Vector2d::Zero(),
+                  b = Eigen::Vector2d::Zero();  // the first and last points' feet on the fitted line (beam order)
   Moments moments;
   int first = 0, last = 0;  // point indices, inclusive
 };

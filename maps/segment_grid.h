@@ -3,11 +3,12 @@
 // or a box while a map is being extracted (maps/extract.h). A segment is registered in every
 // cell it passes through (sampled at a quarter cell), a circle in the cells of its box; queries
 // visit the ids of the cells a box overlaps, possibly more than once.
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 namespace echoloc {
 

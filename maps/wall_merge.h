@@ -2,9 +2,10 @@
 // Walls built from the straight pieces of many scans (maps/extract.h steps 2, 4 and 5): a wall
 // keeps the moments of its points (maps/fit.h), its extent on the fitted line, the scans that
 // saw it and from which side. Internal to maps/.
-#include <Eigen/Geometry>
 #include <optional>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "maps/extract.h"
 
@@ -15,7 +16,7 @@ inline constexpr double kExtractCell = 1.0;  // metres, grid cell for neighbour 
 struct WallEstimate {
   Moments m;
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();  // extent, a -> b
-  std::vector<int> scans;  // sorted
+  std::vector<int> scans;                                                    // sorted
   int left = 0, right = 0;  // pieces seen from the left / right of a -> b
   bool alive = true;
 

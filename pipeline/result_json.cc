@@ -29,7 +29,8 @@ nlohmann::json result_json(int first, int last, const RelocationResult& result, 
       } else {
         j["local_feature"] = m.observation;
       }
-      if (m.target < static_cast<int>(map.features.size()) && !std::holds_alternative<std::monostate>(map.features[m.target].id))
+      if (m.target < static_cast<int>(map.features.size()) &&
+          !std::holds_alternative<std::monostate>(map.features[m.target].id))
         j["feature_id"] = id_json(map.features[m.target].id);
       matched.push_back(std::move(j));
     }

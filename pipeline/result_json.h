@@ -1,11 +1,12 @@
 #pragma once
 // Results as the JSON of ../FORMATS.md (one object per relocation; batch writes JSON Lines),
 // written, and read back strictly (render draws a result file).
-#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "data/observations.h"
 #include "maps/feature_map.h"
@@ -22,7 +23,7 @@ nlohmann::json result_json(int first, int last, const RelocationResult& result, 
 // A result read back (one object as `echoloc relocate` or `align` prints it), as written: each
 // matched return names its frame and sensor, not an index into the observations searched.
 struct MatchRecord {
-  int feature = 0;          // map feature index
+  int feature = 0;  // map feature index
   double residual = 0.0;
   int frame = -1, sensor = -1;  // a matched return, or -1 ...
   int local_feature = -1;       // ... a matched local-map feature (alignment)

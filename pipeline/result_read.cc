@@ -11,9 +11,9 @@
 namespace echoloc {
 namespace {
 
+using json_support::describe;
 using json_support::Fields;
 using json_support::Json;
-using json_support::describe;
 using json_support::key_name;
 
 constexpr std::size_t kMaxBytes = 64u << 20;
@@ -23,7 +23,8 @@ int count(const Fields& f, const Json& v, const char* key) {
   const bool integral = v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() >= 0);
   if (!integral) f.fail(key_name(key) + " must be a non-negative integer, got " + describe(v));
   const auto u = v.get<std::uint64_t>();
-  if (u > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) f.fail(key_name(key) + " " + v.dump() + " is too large");
+  if (u > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+    f.fail(key_name(key) + " " + v.dump() + " is too large");
   return static_cast<int>(u);
 }
 
@@ -59,7 +60,8 @@ MatchRecord parse_match(const Json& j, const std::string& source, const std::str
   if (f.get("local_feature")) {
     m.local_feature = required_count(f, "local_feature");
   } else {
-    if (!f.get("frame") || !f.get("sensor")) f.fail("a matched return needs \"frame\" and \"sensor\" (or \"local_feature\")");
+    if (!f.get("frame") || !f.get("sensor"))
+      f.fail("a matched return needs \"frame\" and \"sensor\" (or \"local_feature\")");
     m.frame = required_count(f, "frame");
     m.sensor = required_count(f, "sensor");
   }
@@ -91,7 +93,8 @@ ResultRecord parse_result(std::string_view text, const std::string& source) {
   if (top.get("first") || top.get("last")) {
     r.first = required_count(top, "first");
     r.last = required_count(top, "last");
-    if (r.first > r.last) top.fail("\"first\" " + std::to_string(r.first) + " comes after \"last\" " + std::to_string(r.last));
+    if (r.first > r.last)
+      top.fail("\"first\" " + std::to_string(r.first) + " comes after \"last\" " + std::to_string(r.last));
   }
   const Json* solutions = array_or_null(top, "solutions", true);
   for (std::size_t k = 0; k < solutions->size(); ++k) r.solutions.push_back(parse_solution((*solutions)[k], source, k));
@@ -103,7 +106,9 @@ ResultRecord parse_result(std::string_view text, const std::string& source) {
   return r;
 }
 
-ResultRecord read_result(const std::string& path) { return parse_result(json_support::read_file(path, kMaxBytes), path); }
+ResultRecord read_result(const std::string& path) {
+  return parse_result(json_support::read_file(path, kMaxBytes), path);
+}
 
 RelocationResult to_relocation_result(const ResultRecord& record, const FeatureMap& map,
                                       std::span<const Observation> observations, const std::string& source) {
@@ -119,13 +124,15 @@ RelocationResult to_relocation_result(const ResultRecord& record, const FeatureM
       const MatchRecord& m = s.matched[i];
       const std::string where = "solution " + std::to_string(k) + ": matched " + std::to_string(i);
       if (m.feature >= static_cast<int>(map.features.size()))
-        json_support::fail(source, where, "feature " + std::to_string(m.feature) + " is not in the map (" +
-                                              std::to_string(map.features.size()) + " features)");
+        json_support::fail(source, where,
+                           "feature " + std::to_string(m.feature) + " is not in the map (" +
+                               std::to_string(map.features.size()) + " features)");
       if (m.local_feature >= 0 || observations.empty()) continue;
       const auto it = index.find({m.frame, m.sensor});
       if (it == index.end())
-        json_support::fail(source, where, "frame " + std::to_string(m.frame) + " sensor " + std::to_string(m.sensor) +
-                                              " is not a return of the log's frames used");
+        json_support::fail(source, where,
+                           "frame " + std::to_string(m.frame) + " sensor " + std::to_string(m.sensor) +
+                               " is not a return of the log's frames used");
       solution.assignment.push_back({it->second, m.feature, m.residual});
     }
     out.solutions.push_back(std::move(solution));

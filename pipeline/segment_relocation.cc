@@ -17,7 +17,8 @@ SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) 
   segment.local_map.beta = config.beta;
   segment.local_map.max_range = std::min(segment.local_map.max_range, config.max_range);
   segment.local_map.validate();
-  for (const auto& [name, share] : {std::pair{"scan_below", segment.scan_below}, {"search_below", segment.search_below}})
+  for (const auto& [name, share] :
+       {std::pair{"scan_below", segment.scan_below}, {"search_below", segment.search_below}})
     if (!(share >= 0.0 && share <= 1.0))
       throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
   if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
@@ -61,8 +62,10 @@ std::vector<Heard> heard_by_local_map(const LocalMap& local, std::size_t returns
     for (int k : f.support) kinds[k] |= f.target.type == TargetType::Plane ? 1 : 2;
   std::vector<Heard> heard(returns, Heard::Any);
   for (std::size_t k = 0; k < returns; ++k)
-    if (kinds[k] == 1) heard[k] = Heard::Plane;
-    else if (kinds[k] == 2) heard[k] = Heard::Point;
+    if (kinds[k] == 1)
+      heard[k] = Heard::Plane;
+    else if (kinds[k] == 2)
+      heard[k] = Heard::Point;
   return heard;
 }
 
@@ -148,7 +151,8 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
       const Pose2 best = had_best ? result.solutions.front().pose : Pose2{};
       const RelocationResult by_kind = add_scan(frame, std::nullopt, segment_.scan_generators, true);
       if (explains(result, segment_.scan_below) || !time_left()) break;
-      if (had_best && same_place(best, result.solutions.front().pose, relocator_.config()) && found_best(by_kind)) break;
+      if (had_best && same_place(best, result.solutions.front().pose, relocator_.config()) && found_best(by_kind))
+        break;
     }
     // The frame's own search found the best pose too: more frames would only confirm it.
     if (found_best(add_scan(frame, std::nullopt, segment_.scan_generators, false))) break;

@@ -23,28 +23,21 @@ void validate(const AlignConfig& c) {
     if (!ok) throw ConfigError(std::string("align: ") + what);
   };
   const double half_pi = std::numbers::pi / 2.0;
-  require(std::isfinite(c.position_tolerance) && c.position_tolerance > 0.0,
-          "position_tolerance must be > 0 (metres)");
-  require(
-      std::isfinite(c.angle_tolerance) && c.angle_tolerance > 0.0 && c.angle_tolerance < half_pi,
-      "angle_tolerance must be in (0, pi/2) radians");
-  require(std::isfinite(c.radius_tolerance) && c.radius_tolerance >= 0.0,
-          "radius_tolerance must be >= 0 (metres)");
-  require(std::isfinite(c.min_crossing_angle) && c.min_crossing_angle > 0.0 &&
-              c.min_crossing_angle <= half_pi,
+  require(std::isfinite(c.position_tolerance) && c.position_tolerance > 0.0, "position_tolerance must be > 0 (metres)");
+  require(std::isfinite(c.angle_tolerance) && c.angle_tolerance > 0.0 && c.angle_tolerance < half_pi,
+          "angle_tolerance must be in (0, pi/2) radians");
+  require(std::isfinite(c.radius_tolerance) && c.radius_tolerance >= 0.0, "radius_tolerance must be >= 0 (metres)");
+  require(std::isfinite(c.min_crossing_angle) && c.min_crossing_angle > 0.0 && c.min_crossing_angle <= half_pi,
           "min_crossing_angle must be in (0, pi/2] radians");
-  require(std::isfinite(c.max_pair_distance) && c.max_pair_distance > 0.0,
-          "max_pair_distance must be > 0 (metres)");
+  require(std::isfinite(c.max_pair_distance) && c.max_pair_distance > 0.0, "max_pair_distance must be > 0 (metres)");
   require(c.min_matches >= 2, "min_matches must be >= 2 (a pairing matches two features)");
   require(c.delta >= 0, "delta must be >= 0");
   require(std::isfinite(c.cluster_x) && c.cluster_x >= 0.0, "cluster_x must be >= 0 (metres)");
   require(std::isfinite(c.cluster_y) && c.cluster_y >= 0.0, "cluster_y must be >= 0 (metres)");
-  require(std::isfinite(c.cluster_theta) && c.cluster_theta >= 0.0,
-          "cluster_theta must be >= 0 (radians)");
+  require(std::isfinite(c.cluster_theta) && c.cluster_theta >= 0.0, "cluster_theta must be >= 0 (radians)");
   require(c.max_solutions >= 1, "max_solutions must be >= 1");
   require(std::isfinite(c.loss_scale) && c.loss_scale >= 0.0, "loss_scale must be >= 0 (metres)");
-  require(std::isfinite(c.deadline_ms) && c.deadline_ms >= 0.0,
-          "deadline_ms must be >= 0 (0: no deadline)");
+  require(std::isfinite(c.deadline_ms) && c.deadline_ms >= 0.0, "deadline_ms must be >= 0 (0: no deadline)");
   require(c.spare_features >= -1, "spare_features must be -1 (every pair) or >= 0");
 }
 
@@ -68,8 +61,7 @@ void check_map(const std::vector<Item>& items, const char* which) {
   for (std::size_t k = 0; k < items.size(); ++k) {
     const Item& it = items[k];
     const auto fail = [&](const char* problem) {
-      throw InputError(std::string("align: ") + which + " map: feature " + std::to_string(k) +
-                       ": " + problem);
+      throw InputError(std::string("align: ") + which + " map: feature " + std::to_string(k) + ": " + problem);
     };
     if (!it.a.allFinite() || !it.b.allFinite() || !std::isfinite(it.radius)) fail("not finite");
     if (it.plane() && !(it.length > 0.0)) fail("plane has zero length");
@@ -81,9 +73,7 @@ void check_map(const std::vector<Item>& items, const char* which) {
 struct PairLimits {
   explicit PairLimits(const AlignConfig& config)
       : distance(2.0 * config.position_tolerance),
-        cos_double_angle(4.0 * config.angle_tolerance >= kPi
-                             ? -1.0
-                             : std::cos(2.0 * 2.0 * config.angle_tolerance)),
+        cos_double_angle(4.0 * config.angle_tolerance >= kPi ? -1.0 : std::cos(2.0 * 2.0 * config.angle_tolerance)),
         sin_crossing(std::sin(config.min_crossing_angle)) {}
   double distance;          // point pairs, point-to-line distances: 2 x position_tolerance
   double cos_double_angle;  // plane pairs: cos of twice 2 x angle_tolerance (angles modulo pi)
@@ -124,14 +114,12 @@ bool contains(const Span& global, const Span& local, double sign, double slack) 
 // per sign of the (unoriented) line direction, carrying the local intersection onto the
 // global one. A sign is kept only if both local segments lie within their global segments
 // (positions along each line measured from the intersection).
-int plane_plane(const Item& li, const Item& lj, const Item& gp, const Item& gq,
-                const PairLimits& limits, Rigid* out) {
+int plane_plane(const Item& li, const Item& lj, const Item& gp, const Item& gq, const PairLimits& limits, Rigid* out) {
   // Angles modulo pi compare as doubled angles: cos 2(a - b) >= cos 2 tol.
   const double lc = li.dir.dot(lj.dir), ls = cross(li.dir, lj.dir);
   const double gc = gp.dir.dot(gq.dir), gs = cross(gp.dir, gq.dir);
   if (std::abs(gs) < limits.sin_crossing) return 0;
-  const double cos_double_difference =
-      (lc * lc - ls * ls) * (gc * gc - gs * gs) + 4.0 * lc * ls * gc * gs;
+  const double cos_double_difference = (lc * lc - ls * ls) * (gc * gc - gs * gs) + 4.0 * lc * ls * gc * gs;
   if (cos_double_difference < limits.cos_double_angle) return 0;
   const Eigen::Vector2d local_x = line_intersection(li, lj), global_x = line_intersection(gp, gq);
   const Span si = span_from(li, local_x), sj = span_from(lj, local_x);
@@ -140,8 +128,7 @@ int plane_plane(const Item& li, const Item& lj, const Item& gp, const Item& gq,
   const double j_sign = lc * gc + ls * gs >= 0.0 ? 1.0 : -1.0;
   int n = 0;
   for (double sign : {1.0, -1.0}) {
-    if (!contains(sp, si, sign, limits.distance) ||
-        !contains(sq, sj, sign * j_sign, limits.distance)) {
+    if (!contains(sp, si, sign, limits.distance) || !contains(sq, sj, sign * j_sign, limits.distance)) {
       continue;
     }
     // The rotation of i onto p, then half of the residual rotation of j onto q (mod pi): the
@@ -151,8 +138,7 @@ int plane_plane(const Item& li, const Item& lj, const Item& gp, const Item& gq,
     double c = j.dot(gq.dir), s = cross(j, gq.dir);
     if (c < 0.0) c = -c, s = -s;
     const Eigen::Vector2d half = Eigen::Vector2d(1.0 + c, s).normalized();
-    const Rigid rotation{ip.c * half.x() - ip.s * half.y(), ip.s * half.x() + ip.c * half.y(),
-                         Eigen::Vector2d::Zero()};
+    const Rigid rotation{ip.c * half.x() - ip.s * half.y(), ip.s * half.x() + ip.c * half.y(), Eigen::Vector2d::Zero()};
     out[n++] = through(rotation, local_x, global_x);
   }
   return n;
@@ -166,8 +152,7 @@ int point_plane(const Item& point_l, const Item& plane_l, const Item& point_g, c
                 const PairLimits& limits, Rigid* out) {
   const double h_local = cross(plane_l.dir, point_l.a - plane_l.a);
   const double h_global = cross(plane_g.dir, point_g.a - plane_g.a);
-  const Span local_span = span_from(plane_l, point_l.a),
-             global_span = span_from(plane_g, point_g.a);
+  const Span local_span = span_from(plane_l, point_l.a), global_span = span_from(plane_g, point_g.a);
   int n = 0;
   for (double sign : {1.0, -1.0}) {
     if (std::abs(sign * h_local - h_global) > limits.distance) continue;
@@ -177,8 +162,8 @@ int point_plane(const Item& point_l, const Item& plane_l, const Item& point_g, c
   return n;
 }
 
-int generate_transforms(const Item& li, const Item& lj, const Item& gp, const Item& gq,
-                        const PairLimits& limits, Rigid* out) {
+int generate_transforms(const Item& li, const Item& lj, const Item& gp, const Item& gq, const PairLimits& limits,
+                        Rigid* out) {
   if (!li.plane() && !lj.plane()) return point_point(li, lj, gp, gq, out);
   if (li.plane() && lj.plane()) return plane_plane(li, lj, gp, gq, limits, out);
   if (lj.plane()) return point_plane(li, lj, gp, gq, limits, out);
@@ -216,9 +201,8 @@ class Search {
       box.extend(it.a);
       box.extend(it.b);
     }
-    corners_ = {
-        box.corner(Eigen::AlignedBox2d::BottomLeft), box.corner(Eigen::AlignedBox2d::BottomRight),
-        box.corner(Eigen::AlignedBox2d::TopLeft), box.corner(Eigen::AlignedBox2d::TopRight)};
+    corners_ = {box.corner(Eigen::AlignedBox2d::BottomLeft), box.corner(Eigen::AlignedBox2d::BottomRight),
+                box.corner(Eigen::AlignedBox2d::TopLeft), box.corner(Eigen::AlignedBox2d::TopRight)};
     centre_ = box.center();
   }
 
@@ -288,12 +272,10 @@ class Search {
     for (TargetType tp : types_for(li, config_)) {
       for (TargetType tq : types_for(lj, config_)) {
         const auto table = global_.pairs(tp, tq);
-        const auto first =
-            std::lower_bound(table.begin(), table.end(), key_lo,
-                             [](const GlobalPair& pair, double k) { return pair.key < k; });
+        const auto first = std::lower_bound(table.begin(), table.end(), key_lo,
+                                            [](const GlobalPair& pair, double k) { return pair.key < k; });
         const auto last =
-            std::upper_bound(first, table.end(), key_hi,
-                             [](double k, const GlobalPair& pair) { return k < pair.key; });
+            std::upper_bound(first, table.end(), key_hi, [](double k, const GlobalPair& pair) { return k < pair.key; });
         for (auto it = first; it != last; ++it) {
           ++result_.stats.pairings;
           if (it->extra > extra_hi) continue;
@@ -379,11 +361,9 @@ class Search {
       }
       pose = refine_pose(pose, points, lines, config_.loss_scale);
       std::vector<Match> rematched = matcher_.match(Rigid::of(pose), 0);
-      const bool stable =
-          std::equal(rematched.begin(), rematched.end(), assignment.begin(), assignment.end(),
-                     [](const Match& u, const Match& v) {
-                       return u.observation == v.observation && u.target == v.target;
-                     });
+      const bool stable = std::equal(
+          rematched.begin(), rematched.end(), assignment.begin(), assignment.end(),
+          [](const Match& u, const Match& v) { return u.observation == v.observation && u.target == v.target; });
       assignment = std::move(rematched);
       if (stable) break;
     }
@@ -400,8 +380,7 @@ class Search {
   void evaluate(Solution& s) const {
     double sum = 0.0;
     for (Match& m : s.assignment) {
-      m.residual =
-          match_residual(transformed(local_[m.observation], s.pose), global_.items()[m.target]);
+      m.residual = match_residual(transformed(local_[m.observation], s.pose), global_.items()[m.target]);
       sum += m.residual * m.residual;
     }
     s.matches = int(s.assignment.size());
@@ -411,8 +390,8 @@ class Search {
   // Step 5: relocation's clustering (relocation/cluster.h), then each cluster's residuals
   // re-evaluated at its mean pose and the clusters ranked again by matches, then rms.
   std::vector<Solution> cluster_and_evaluate(std::vector<Solution> all) const {
-    std::vector<Solution> ranked =
-        cluster_and_rank(std::move(all), ClusterTolerances{config_.cluster_x, config_.cluster_y, config_.cluster_theta, 0});
+    std::vector<Solution> ranked = cluster_and_rank(
+        std::move(all), ClusterTolerances{config_.cluster_x, config_.cluster_y, config_.cluster_theta, 0});
     for (Solution& s : ranked) evaluate(s);
     std::stable_sort(ranked.begin(), ranked.end(), better);
     if (int(ranked.size()) > config_.max_solutions) ranked.resize(config_.max_solutions);
@@ -464,8 +443,7 @@ RelocationResult run(const GlobalIndex& index, const std::vector<Item>& local, c
 
 }  // namespace
 
-RelocationResult align(const FeatureMap& global, const FeatureMap& local,
-                       const AlignConfig& config) {
+RelocationResult align(const FeatureMap& global, const FeatureMap& local, const AlignConfig& config) {
   const auto start = std::chrono::steady_clock::now();  // the deadline counts the indexing too
   validate(config);
   std::vector<Item> global_items = checked_items(global, "global");
@@ -477,8 +455,8 @@ RelocationResult align(const FeatureMap& global, const FeatureMap& local,
     local_box.extend(it.a);
     local_box.extend(it.b);
   }
-  const double reach = std::min(local_box.diagonal().norm(), config.max_pair_distance) +
-                       2.0 * config.position_tolerance;
+  const double reach =
+      std::min(local_box.diagonal().norm(), config.max_pair_distance) + 2.0 * config.position_tolerance;
   return run(make_index(std::move(global_items), reach, config), local_items, config,
              deadline_after(start, config.deadline_ms));
 }

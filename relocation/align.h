@@ -125,8 +125,7 @@ void validate(const AlignConfig& config);
 // feature index, residual = distance in metres (planes: rms of both endpoints' distances to the
 // global line)}, sorted by local index; rms is over those residuals. Throws ConfigError for an
 // invalid config and InputError if either map is empty. Thread-safe; never prints.
-RelocationResult align(const FeatureMap& global, const FeatureMap& local,
-                       const AlignConfig& config = {});
+RelocationResult align(const FeatureMap& global, const FeatureMap& local, const AlignConfig& config = {});
 
 namespace alignment {
 class GlobalIndex;
@@ -144,8 +143,8 @@ class Aligner {
   // As align(global, local, config), stopping at `until` too (a caller's own deadline, e.g. one
   // segment's) if that comes before config().deadline_ms. Throws InputError for an empty or
   // degenerate local map.
-  RelocationResult align(const FeatureMap& local,
-                         std::chrono::steady_clock::time_point until = std::chrono::steady_clock::time_point::max()) const;
+  RelocationResult align(const FeatureMap& local, std::chrono::steady_clock::time_point until =
+                                                      std::chrono::steady_clock::time_point::max()) const;
   const AlignConfig& config() const { return config_; }
 
  private:

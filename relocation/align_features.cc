@@ -26,9 +26,7 @@ std::vector<Item> items_of(const FeatureMap& map) {
   return items;
 }
 
-Rigid Rigid::of(const Pose2& pose) {
-  return {std::cos(pose.theta), std::sin(pose.theta), pose.translation()};
-}
+Rigid Rigid::of(const Pose2& pose) { return {std::cos(pose.theta), std::sin(pose.theta), pose.translation()}; }
 
 Pose2 Rigid::pose() const { return {t.x(), t.y(), std::atan2(s, c)}; }
 
@@ -114,8 +112,8 @@ PairKey pair_key(const Item& p, const Item& q) {
   return {std::abs(cross(plane.dir, point.a - plane.a)), excess(plane, point.a)};
 }
 
-GlobalIndex::GlobalIndex(std::vector<Item> items, double pair_radius, double min_crossing_angle,
-                         double near, double min_cell)
+GlobalIndex::GlobalIndex(std::vector<Item> items, double pair_radius, double min_crossing_angle, double near,
+                         double min_cell)
     : items_(std::move(items)) {
   build_grid(near, min_cell);
   build_pairs(pair_radius, min_crossing_angle);
@@ -126,15 +124,15 @@ void GlobalIndex::build_point_mask(double near) {
   Eigen::AlignedBox2d bounds;
   for (const Item& it : items_)
     if (!it.plane()) bounds.extend(it.a);
-  if (bounds.isEmpty()) return;  // no points: no bit is ever set
+  if (bounds.isEmpty()) return;      // no points: no bit is ever set
   const double reach = near + 1e-6;  // a micrometre against rounding in the cell of a query
   bounds.min().array() -= reach;
   bounds.max().array() += reach;
   const Eigen::Vector2d size = bounds.sizes();
   // Cells a third of `near` wide, coarser if that would take more than 2^26 bits (8 MB).
   constexpr double kMaxBits = double(1 << 26);
-  const double cell = std::max({near / 3.0, std::sqrt(size.x() * size.y() / kMaxBits), size.x() / 16384.0,
-                                 size.y() / 16384.0});
+  const double cell =
+      std::max({near / 3.0, std::sqrt(size.x() * size.y() / kMaxBits), size.x() / 16384.0, size.y() / 16384.0});
   mask_origin_ = bounds.min();
   mask_nx_ = int(size.x() / cell) + 1;
   const int ny = int(size.y() / cell) + 1;
@@ -149,8 +147,7 @@ void GlobalIndex::build_point_mask(double near) {
       for (int ix = std::max(0, int(lo.x())); ix <= std::min(mask_nx_ - 1, int(hi.x())); ++ix) {
         // The cell, if its box comes within reach of the point.
         const Eigen::Vector2d cell_lo = mask_origin_ + cell * Eigen::Vector2d(ix, iy);
-        const Eigen::Vector2d gap =
-            (cell_lo - it.a).cwiseMax(it.a - (cell_lo.array() + cell).matrix()).cwiseMax(0.0);
+        const Eigen::Vector2d gap = (cell_lo - it.a).cwiseMax(it.a - (cell_lo.array() + cell).matrix()).cwiseMax(0.0);
         if (gap.squaredNorm() > reach * reach) continue;
         const std::size_t k = std::size_t(iy) * std::size_t(mask_nx_) + std::size_t(ix);
         mask_[k >> 6] |= std::uint64_t(1) << (k & 63);
@@ -213,8 +210,7 @@ void GlobalIndex::build_grid(double near, double min_cell) {
   }
 }
 
-bool GlobalIndex::cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo,
-                             Eigen::Array2i& hi) const {
+bool GlobalIndex::cell_range(const Eigen::AlignedBox2d& box, Eigen::Array2i& lo, Eigen::Array2i& hi) const {
   const Eigen::Array2d l = (box.min() - origin_).array() / cell_size_;
   const Eigen::Array2d h = (box.max() - origin_).array() / cell_size_;
   if (h.x() < 0.0 || h.y() < 0.0 || l.x() >= nx_ || l.y() >= ny_) {
@@ -249,8 +245,7 @@ void GlobalIndex::build_pairs(double radius, double min_crossing_angle) {
             continue;
           }
           const PairKey k = pair_key(it, other);
-          tables_[4 * int(it.type) + int(other.type)].push_back(
-              {float(k.key), float(k.extra), p, q});
+          tables_[4 * int(it.type) + int(other.type)].push_back({float(k.key), float(k.extra), p, q});
         }
       }
     }
@@ -264,8 +259,7 @@ void GlobalIndex::build_pairs(double radius, double min_crossing_angle) {
 
 // -------------------------------------------------------------------------------- Matcher
 
-Matcher::Matcher(const GlobalIndex& global, const std::vector<Item>& local,
-                 const Tolerances& tolerances)
+Matcher::Matcher(const GlobalIndex& global, const std::vector<Item>& local, const Tolerances& tolerances)
     : global_(global),
       local_(local),
       tolerances_(tolerances),

@@ -3,13 +3,14 @@
 // compares, the per-feature match test, the index over the global map (a uniform grid, and
 // tables of global feature pairs sorted by their binary-constraint invariant) and step 3 of
 // the search (matching all local features at a hypothesised pose). See relocation/align.h.
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "geometry/pose2.h"
 #include "geometry/target.h"
@@ -45,9 +46,7 @@ struct Rigid {
 
   static Rigid of(const Pose2& pose);
   Pose2 pose() const;
-  Eigen::Vector2d rotate(const Eigen::Vector2d& v) const {
-    return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-  }
+  Eigen::Vector2d rotate(const Eigen::Vector2d& v) const { return {c * v.x() - s * v.y(), s * v.x() + c * v.y()}; }
   Eigen::Vector2d apply(const Eigen::Vector2d& v) const { return rotate(v) + t; }
 };
 
@@ -62,9 +61,7 @@ struct Tolerances {
   bool corner_matches_edge;
 };
 
-inline double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-  return u.x() * v.y() - u.y() * v.x();
-}
+inline double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
 double distance(const Eigen::Vector2d& p, const Item& segment);  // point to segment
 // Feature-to-feature distance: between points, point and segment, or two segments.
 double distance(const Item& u, const Item& v);
@@ -72,8 +69,7 @@ double distance(const Item& u, const Item& v);
 // Types that may match (and radii, for cylinders).
 inline bool compatible(const Item& local, const Item& global, const Tolerances& tolerances) {
   if (local.type == global.type) {
-    return local.type != TargetType::Cylinder ||
-           std::abs(local.radius - global.radius) <= tolerances.radius;
+    return local.type != TargetType::Cylinder || std::abs(local.radius - global.radius) <= tolerances.radius;
   }
   return tolerances.corner_matches_edge && local.is_point_type() && global.is_point_type();
 }
@@ -82,10 +78,8 @@ inline bool compatible(const Item& local, const Item& global, const Tolerances& 
 // distance, or the perpendicular distance of the local plane's midpoint to the global line;
 // negative if it does not match (incompatible, beyond tolerance, planes at an angle beyond
 // angle_tolerance or not overlapping along the line).
-double plane_match_score(const Item& local_in_global, const Item& global, double tolerance,
-                         double sin_angle);
-inline double match_score(const Item& local_in_global, const Item& global,
-                          const Tolerances& tolerances) {
+double plane_match_score(const Item& local_in_global, const Item& global, double tolerance, double sin_angle);
+inline double match_score(const Item& local_in_global, const Item& global, const Tolerances& tolerances) {
   if (!compatible(local_in_global, global, tolerances)) return -1.0;
   if (local_in_global.plane()) {
     return plane_match_score(local_in_global, global, tolerances.position, tolerances.sin_angle);
@@ -133,13 +127,10 @@ struct GlobalPair {
 //   an unmarked cell, one bit read instead of a grid cell's points.
 class GlobalIndex {
  public:
-  GlobalIndex(std::vector<Item> items, double pair_radius, double min_crossing_angle, double near,
-              double min_cell);
+  GlobalIndex(std::vector<Item> items, double pair_radius, double min_crossing_angle, double near, double min_cell);
 
   const std::vector<Item>& items() const { return items_; }
-  std::span<const GlobalPair> pairs(TargetType p, TargetType q) const {
-    return tables_[4 * int(p) + int(q)];
-  }
+  std::span<const GlobalPair> pairs(TargetType p, TargetType q) const { return tables_[4 * int(p) + int(q)]; }
 
   // The cells meeting `box` as a range of [first, last] cell coordinates; `cell` lists items,
   // its points (corners, edges, cylinders) before its planes, each in item order.
@@ -180,8 +171,8 @@ class GlobalIndex {
   std::array<std::vector<GlobalPair>, 16> tables_;
   // The point bitmap, row-major, one bit per fine cell.
   Eigen::Vector2d mask_origin_ = Eigen::Vector2d::Zero();
-  double mask_per_metre_ = 1.0;  // 1 / the cell's width
-  int mask_nx_ = 0;              // cells per row
+  double mask_per_metre_ = 1.0;                        // 1 / the cell's width
+  int mask_nx_ = 0;                                    // cells per row
   Eigen::Array2d mask_size_ = Eigen::Array2d::Zero();  // cells per row and per column, as doubles
   std::vector<std::uint64_t> mask_;
 };

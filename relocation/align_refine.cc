@@ -6,8 +6,8 @@
 
 namespace echoloc::alignment {
 
-Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points,
-                  const std::vector<LineTerm>& lines, double loss_scale) {
+Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points, const std::vector<LineTerm>& lines,
+                  double loss_scale) {
   if (points.empty() && lines.empty()) return initial;
   double pose[3] = {initial.x, initial.y, initial.theta};
   ceres::HuberLoss huber(loss_scale > 0.0 ? loss_scale : 1.0);

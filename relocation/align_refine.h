@@ -3,9 +3,10 @@
 // least-squares refinement of the pose (x, y, theta) of the local map in the global frame from
 // matched features, with Ceres's TinySolver (autodiff, optional Huber loss;
 // relocation/stacked_cost.h).
-#include <Eigen/Core>
 #include <cmath>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "geometry/pose2.h"
 #include "relocation/pose_at.h"
@@ -38,8 +39,7 @@ struct PointToPointError {
 // Both endpoints of a local plane give one residual each, so the plane constrains its
 // direction and its offset but not the position along the wall.
 struct PointToLineError {
-  PointToLineError(const Eigen::Vector2d& e, const Eigen::Vector2d& n, double c)
-      : e(e), n(n), c(c) {}
+  PointToLineError(const Eigen::Vector2d& e, const Eigen::Vector2d& n, double c) : e(e), n(n), c(c) {}
 
   template <typename T>
   bool operator()(const PoseAt<T>& pose, T* r) const {
@@ -68,7 +68,7 @@ struct LineTerm {
 
 // Minimises the sum of rho(|r|^2) over all terms, starting at `initial`; rho is Huber with
 // scale `loss_scale` (metres), or the identity when loss_scale is 0. Silent; theta wrapped.
-Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points,
-                  const std::vector<LineTerm>& lines, double loss_scale);
+Pose2 refine_pose(const Pose2& initial, const std::vector<PointTerm>& points, const std::vector<LineTerm>& lines,
+                  double loss_scale);
 
 }  // namespace echoloc::alignment

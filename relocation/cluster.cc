@@ -24,8 +24,8 @@ bool better(const Solution& a, const Solution& b) {
 }
 
 std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const RelocationConfig& config) {
-  return cluster_and_rank(std::move(solutions),
-                          ClusterTolerances{config.cluster_xy, config.cluster_xy, config.cluster_theta, config.max_solutions});
+  return cluster_and_rank(std::move(solutions), ClusterTolerances{config.cluster_xy, config.cluster_xy,
+                                                                  config.cluster_theta, config.max_solutions});
 }
 
 std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const ClusterTolerances& config) {
@@ -61,8 +61,7 @@ std::vector<Solution> cluster_and_rank(std::vector<Solution> solutions, const Cl
     out.push_back(std::move(s));
   }
   std::sort(out.begin(), out.end(), better);
-  if (config.max_solutions > 0 && static_cast<int>(out.size()) > config.max_solutions)
-    out.resize(config.max_solutions);
+  if (config.max_solutions > 0 && static_cast<int>(out.size()) > config.max_solutions) out.resize(config.max_solutions);
   return out;
 }
 

@@ -22,8 +22,8 @@ void RelocationConfig::validate() const {
   require(min_matches >= 2, "min_matches (N)", "at least 2");
   require(delta >= 0, "delta", "zero or more");
   require(finite(cluster_xy) && cluster_xy > 0.0, "cluster_xy (x_e, y_e)", "a positive number of metres");
-  require(finite(cluster_theta) && cluster_theta > 0.0 && cluster_theta <= std::numbers::pi,
-          "cluster_theta (theta_e)", "between 0 and 180 degrees");
+  require(finite(cluster_theta) && cluster_theta > 0.0 && cluster_theta <= std::numbers::pi, "cluster_theta (theta_e)",
+          "between 0 and 180 degrees");
   require(finite(min_range) && min_range >= 0.0, "min_range", "zero or more metres");
   require(finite(max_range) && max_range > min_range && max_range <= 1000.0, "max_range",
           "above min_range and at most 1000 m");

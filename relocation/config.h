@@ -29,21 +29,21 @@ struct RelocationConfig {
   // 1 / bearing_sigma, the spread of a bearing uniform over the 50 deg cone (50 / sqrt(12));
   // leaving a cone (Eq. 3.2) costs (excess angle / angle_sigma)^2. Measured on the realistic
   // simulator (50 museum scans), the range-growing sigma raised correct poses from 39 to 44.
-  double range_sigma = 0.01;           // metres
+  double range_sigma = 0.01;  // metres
   double range_sigma_per_metre = 0.01;
   double bearing_sigma = 14.43 * kDeg;
   double angle_sigma = 1.0 * kDeg;
   RobustLoss loss = RobustLoss::Huber;  // on range residuals, scale `loss_scale` (in sigmas)
   double loss_scale = 2.0;
-  int refine_rounds = 3;               // re-match and re-solve until the matches stop changing
+  int refine_rounds = 3;  // re-match and re-solve until the matches stop changing
 
   // Off by default: a feature may explain returns of several sensors (three adjacent sonars
   // hear the same wall); each return still matches at most one feature. When true, each feature
   // also explains at most one return.
   bool unique_features = false;
 
-  int max_solutions = 0;               // 0: return every cluster
-  double deadline_ms = 0.0;            // 0: no deadline; else stop searching and mark incomplete
+  int max_solutions = 0;     // 0: return every cluster
+  double deadline_ms = 0.0;  // 0: no deadline; else stop searching and mark incomplete
   // Threads for the parts of a relocation that split into independent work: the tree's target
   // faces for each pair of returns (maps of 256 faces or more; see Relocator::relocate) and the
   // trial poses a segment verifies (Relocator::verify). The result is identical for any count.

@@ -109,8 +109,8 @@ std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range
   for (int k = 0; k < static_cast<int>(obs.size()); ++k) {
     const Observation& o = obs[k];
     if (!(o.range >= min_range && o.range <= max_range)) continue;
-    echoes.push_back({o.sensor.translation(), o.sensor.theta,
-                      {std::cos(o.sensor.theta), std::sin(o.sensor.theta)}, o.range, k});
+    echoes.push_back(
+        {o.sensor.translation(), o.sensor.theta, {std::cos(o.sensor.theta), std::sin(o.sensor.theta)}, o.range, k});
   }
   return echoes;
 }
@@ -228,7 +228,8 @@ double face_clearance(const Scene& scene, const Face& f, double limit) {
   const double length = along.norm();
   const Eigen::Vector2d d = along / length;
   Eigen::AlignedBox2d box(f.p);
-  for (const Eigen::Vector2d& x : {f.q, Eigen::Vector2d(f.p + limit * f.n), Eigen::Vector2d(f.q + limit * f.n)}) box.extend(x);
+  for (const Eigen::Vector2d& x : {f.q, Eigen::Vector2d(f.p + limit * f.n), Eigen::Vector2d(f.q + limit * f.n)})
+    box.extend(x);
   std::vector<int> near;
   scene.query(box, near);
   struct Wall {
@@ -268,7 +269,9 @@ namespace {
 // Headings as unit vectors (cos, sin) so the trial heading needs no trigonometry: products
 // add angles, conj subtracts them, and a normalised sum is the circular mean.
 using Heading = Eigen::Vector2d;
-Heading times(const Heading& a, const Heading& b) { return {a.x() * b.x() - a.y() * b.y(), a.x() * b.y() + a.y() * b.x()}; }
+Heading times(const Heading& a, const Heading& b) {
+  return {a.x() * b.x() - a.y() * b.y(), a.x() * b.y() + a.y() * b.x()};
+}
 Heading conj(const Heading& a) { return {a.x(), -a.y()}; }
 
 // The robot heading at which sensor e looks straight at face f from robot position P, the
@@ -335,8 +338,8 @@ int locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, co
 
 }  // namespace
 
-int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
-                       const RelocationConfig& config, TrialPose out[2]) {
+int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const RelocationConfig& config,
+                       TrialPose out[2]) {
   return locations(e1, f1, e2, f2, config, std::cos(config.beta), out);
 }
 

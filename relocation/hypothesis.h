@@ -10,10 +10,11 @@
 // The trial heading assumes each sensor looks straight at its target (the centre of its cone,
 // Eq. 3.2): theta = mean_i(theta_t,i - theta_s,i), iterated with P since theta_t of a point
 // depends on where the sensor is.
-#include <Eigen/Core>
 #include <cmath>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "data/observations.h"
 #include "geometry/intersections.h"
@@ -25,13 +26,13 @@ namespace echoloc {
 
 // A target as a hypothesis: one reflecting face of a plane, or a point or cylinder.
 struct Face {
-  int target = 0;                  // scene index
+  int target = 0;  // scene index
   TargetType type = TargetType::Plane;
-  Eigen::Vector2d n{0, 0};         // plane: unit normal towards the reflecting side
-  double c = 0;                    // plane: n . x = c on the wall
-  double alpha = 0;                // plane: theta_t, the bearing from a sensor to the wall (-n)
+  Eigen::Vector2d n{0, 0};           // plane: unit normal towards the reflecting side
+  double c = 0;                      // plane: n . x = c on the wall
+  double alpha = 0;                  // plane: theta_t, the bearing from a sensor to the wall (-n)
   Eigen::Vector2d p{0, 0}, q{0, 0};  // plane: segment ends; point, cylinder: p = centre
-  double radius = 0;               // cylinder radius, 0 otherwise
+  double radius = 0;                 // cylinder radius, 0 otherwise
   bool is_plane() const { return type == TargetType::Plane; }
 };
 
@@ -95,8 +96,7 @@ struct EchoPair {
 //    a point's distance in front of a wall in wall_lo .. wall_hi (both widened by cylinders'
 //    radii). Exact with respect to step 2: a pairing they reject has no feasible trial pose.
 bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config);
-bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
-                        const RelocationConfig& config);
+bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const RelocationConfig& config);
 
 struct TrialPose {
   Eigen::Vector2d position{0, 0};
@@ -120,11 +120,10 @@ struct PlacedPose {
   double c, s;
 };
 
-
 // generate_locations: the 0, 1 or 2 trial poses of the pairings e1:f1, e2:f2. Near-tangent
 // constraints that miss by up to r_e still give their closest-approach point.
-int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
-                       const RelocationConfig& config, TrialPose out[2]);
+int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const RelocationConfig& config,
+                       TrialPose out[2]);
 // The same for the pair's two returns, with what the pair prepared once.
 int generate_locations(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config,
                        TrialPose out[2]);

@@ -98,7 +98,7 @@ bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, H
     matched[m.observation] = 1;
   }
   int left = static_cast<int>(echoes.size() - matches.size());  // echoes still to try
-  Sweep cones = sweep(h);  // changes only when a match narrows h
+  Sweep cones = sweep(h);                                       // changes only when a match narrows h
   for (const Echo& e : echoes) {
     if (e.observation < static_cast<int>(matched.size()) && matched[e.observation]) continue;
     --left;
@@ -114,8 +114,8 @@ bool Matcher::match_remaining(const Pose2& pose, std::span<const Echo> echoes, H
   return static_cast<int>(matches.size()) >= needed;
 }
 
-double Matcher::trial_heading_offset(const Pose2& pose, std::span<const Echo> echoes,
-                                     const std::vector<Match>& matches, const HeadingInterval& h) const {
+double Matcher::trial_heading_offset(const Pose2& pose, std::span<const Echo> echoes, const std::vector<Match>& matches,
+                                     const HeadingInterval& h) const {
   const PlacedPose robot(pose);
   const std::vector<const Echo*> by_observation = echoes_by_observation(echoes);
   std::vector<double> offsets;

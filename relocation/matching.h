@@ -42,8 +42,8 @@ class Matcher {
 
   // Trial heading (step 2): the mean over `matches` of the offset at which each sensor would
   // look straight at its target, clamped into h; as an offset from robot.theta.
-  double trial_heading_offset(const Pose2& robot, std::span<const Echo> echoes,
-                              const std::vector<Match>& matches, const HeadingInterval& h) const;
+  double trial_heading_offset(const Pose2& robot, std::span<const Echo> echoes, const std::vector<Match>& matches,
+                              const HeadingInterval& h) const;
 
   // The heading interval implied by `matches` at `robot` (empty if they disagree).
   HeadingInterval heading_interval(const Pose2& robot, std::span<const Echo> echoes,
@@ -51,10 +51,10 @@ class Matcher {
 
  private:
   struct Candidate {
-    double error;  // |R_hat - R|
+    double error;      // |R_hat - R|
     double predicted;  // R_hat
     int target;
-    double offset; // robot heading offset at which the sensor looks straight at the target
+    double offset;  // robot heading offset at which the sensor looks straight at the target
     Eigen::Vector2d point;
   };
   // The candidate e:target if it passes Eq. 3.3 and Eq. 3.2 for some heading in h (no occlusion).

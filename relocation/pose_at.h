@@ -3,11 +3,11 @@
 // least-squares terms of a refinement, in double or ceres::Jet. A StackedCost evaluates a
 // hundred or more terms at one pose; each paying for its own sine and cosine (and a bearing
 // wrapped by atan2(sin, cos)) was a fifth of the terms' instructions.
-#include <ceres/jet.h>
-
-#include <Eigen/Core>
 #include <cmath>
 #include <numbers>
+
+#include <Eigen/Core>
+#include <ceres/jet.h>
 
 namespace echoloc {
 

@@ -40,7 +40,11 @@ bool RangeCost::operator()(const PoseAt<T>& pose, T* residual) const {
 }
 
 BearingCost::BearingCost(const Echo& e, const ResidualTarget& t, double beta, double bearing_sigma, double cone_sigma)
-    : e_(e), t_(t), half_(0.5 * beta), bearing_sigma_(bearing_sigma), cone_sigma_(cone_sigma),
+    : e_(e),
+      t_(t),
+      half_(0.5 * beta),
+      bearing_sigma_(bearing_sigma),
+      cone_sigma_(cone_sigma),
       plane_bearing_(t.plane ? std::atan2(-t.n.y(), -t.n.x()) : 0.0) {}
 
 template <class T>
@@ -98,6 +102,8 @@ namespace echoloc {
 // For plain evaluation and the stacked costs of other translation units (tests).
 template bool RangeCost::operator()<double>(const PoseAt<double>&, double*) const;
 template bool BearingCost::operator()<double>(const PoseAt<double>&, double*) const;
-template bool RangeCost::operator()<ceres::Jet<double, 3>>(const PoseAt<ceres::Jet<double, 3>>&, ceres::Jet<double, 3>*) const;
-template bool BearingCost::operator()<ceres::Jet<double, 3>>(const PoseAt<ceres::Jet<double, 3>>&, ceres::Jet<double, 3>*) const;
+template bool RangeCost::operator()<ceres::Jet<double, 3>>(const PoseAt<ceres::Jet<double, 3>>&,
+                                                           ceres::Jet<double, 3>*) const;
+template bool BearingCost::operator()<ceres::Jet<double, 3>>(const PoseAt<ceres::Jet<double, 3>>&,
+                                                             ceres::Jet<double, 3>*) const;
 }  // namespace echoloc

@@ -217,9 +217,11 @@ void Relocator::build_index() const {
 struct Relocator::Search {
   Search(const Relocator& r, std::span<const Observation> observations, int delta,
          std::span<const TreeOptions::Heard> heard = {})
-      : relocator(r), config(r.config_),
+      : relocator(r),
+        config(r.config_),
         frames(by_frame(make_echoes(observations, config.min_range, config.max_range), observations, heard)),
-        matcher(r.scene_, config), solutions(config.min_matches, delta) {
+        matcher(r.scene_, config),
+        solutions(config.min_matches, delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   }
 
@@ -333,8 +335,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     for (std::size_t i = 0; i < frame.size(); ++i)
       for (std::size_t j = i + 1; j < frame.size(); ++j)
         if (const double d = (frame[i].s - frame[j].s).norm(); d > config_.max_sensor_spacing + 1e-9)
-          throw InputError("two sensors of one frame are " + std::to_string(d) + " m apart, more than max_sensor_spacing (" +
-                           std::to_string(config_.max_sensor_spacing) + " m)");
+          throw InputError("two sensors of one frame are " + std::to_string(d) +
+                           " m apart, more than max_sensor_spacing (" + std::to_string(config_.max_sensor_spacing) +
+                           " m)");
   // Steps 3-4 for the seeds: their solutions bound the tree from the start.
   for (const Pose2& seed : options.seeds)
     search.match_and_refine(seed, HeadingInterval{-options.heading_tolerance, options.heading_tolerance}, {});
@@ -417,22 +420,27 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     // would all match against the N the pair started with: the first pairs of a corridor scan
     // at N = 6 cost 1.5x the one-thread search's CPU.
     if (threads == 1 || solutions.empty()) {
-      pair_faces(pair, 0, faces, result.stats, since_clock, [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
-        search.match_and_refine(robot, h, std::move(m));
-      });
+      pair_faces(pair, 0, faces, result.stats, since_clock,
+                 [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
+                   search.match_and_refine(robot, h, std::move(m));
+                 });
       return;
     }
     if (!pool) pool.emplace(threads);
     const int needed = solutions.needed();
     blocks.assign(static_cast<std::size_t>(std::min(faces, 8 * threads)), Block{});
     pool->run(blocks.size(), [&](std::size_t b) {
-      const auto share = [&](std::size_t k) { return static_cast<int>(static_cast<long long>(faces) * k / blocks.size()); };
+      const auto share = [&](std::size_t k) {
+        return static_cast<int>(static_cast<long long>(faces) * k / blocks.size());
+      };
       Block& block = blocks[b];
       long long clock = 4096;  // every block reads the clock once at least
-      pair_faces(pair, share(b), share(b + 1), block.stats, clock, [&](const Pose2& robot, HeadingInterval h, std::vector<Match> m) {
-        // Step 3: matching of additional range values.
-        if (search.matcher.match_remaining(robot, echoes, h, m, needed)) block.found.push_back({robot, h, std::move(m)});
-      });
+      pair_faces(pair, share(b), share(b + 1), block.stats, clock,
+                 [&](const Pose2& robot, HeadingInterval h, std::vector<Match> m) {
+                   // Step 3: matching of additional range values.
+                   if (search.matcher.match_remaining(robot, echoes, h, m, needed))
+                     block.found.push_back({robot, h, std::move(m)});
+                 });
     });
     for (Block& block : blocks) {
       result.stats += block.stats;

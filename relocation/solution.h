@@ -14,19 +14,19 @@ struct Match {
 };
 
 struct Solution {
-  Pose2 pose;              // robot pose at the last frame (alignment: local origin) in the map frame
-  int matches = 0;         // K: observations (features) explained
-  double rms = 0.0;        // root-mean-square residual of the matches after refinement
-  int cluster_size = 1;    // how many refined hypotheses the clustering merged into this one
+  Pose2 pose;            // robot pose at the last frame (alignment: local origin) in the map frame
+  int matches = 0;       // K: observations (features) explained
+  double rms = 0.0;      // root-mean-square residual of the matches after refinement
+  int cluster_size = 1;  // how many refined hypotheses the clustering merged into this one
   std::vector<Match> assignment;
 };
 
 struct SearchStats {
-  long long pairings = 0;        // return pair x target pair combinations considered
-  long long constraint_passed = 0; // pairings surviving the binary constraints
-  long long trial_poses = 0;     // poses generated
-  long long feasible_poses = 0;  // poses passing step 2
-  long long refined = 0;         // least-squares refinements run
+  long long pairings = 0;           // return pair x target pair combinations considered
+  long long constraint_passed = 0;  // pairings surviving the binary constraints
+  long long trial_poses = 0;        // poses generated
+  long long feasible_poses = 0;     // poses passing step 2
+  long long refined = 0;            // least-squares refinements run
 
   SearchStats& operator+=(const SearchStats& o) {
     pairings += o.pairings;

@@ -15,13 +15,13 @@
 // residual, sqrt(rho(s) - rho'(s) s) with a zero Jacobian (>= 0 for a concave rho), brings the
 // term's cost to rho(s) / 2. The block's cost, gradient (rho' J^T r) and Gauss-Newton model
 // (rho' J^T J) are then those of separate blocks, and so is every step the solver takes.
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
 #include <vector>
+
+#include <ceres/ceres.h>
 
 #include "relocation/pose_at.h"
 

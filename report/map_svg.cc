@@ -1,9 +1,10 @@
 #include "report/map_svg.h"
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <unordered_set>
+
+#include <Eigen/Geometry>
 
 #include "report/svg.h"
 
@@ -30,44 +31,69 @@ std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, do
   pugi::xml_document doc;
   pugi::xml_node root = svg::open_svg(doc, width_px, height_px);
   root.attribute("viewBox").set_value(
-      svg::cat({num(box.min().x()), " ", num(-box.max().y()), " ", num(box.sizes().x()), " ", num(box.sizes().y())}).c_str());
-  svg::add_text(root, "title", map.name + ": " + std::to_string(map.features.size()) + " features over the laser points");
-  svg::add(root, "rect", {{"x", num(box.min().x())}, {"y", num(-box.max().y())}, {"width", num(box.sizes().x())},
-                          {"height", num(box.sizes().y())}, {"fill", "white"}});
+      svg::cat({num(box.min().x()), " ", num(-box.max().y()), " ", num(box.sizes().x()), " ", num(box.sizes().y())})
+          .c_str());
+  svg::add_text(root, "title",
+                map.name + ": " + std::to_string(map.features.size()) + " features over the laser points");
+  svg::add(root, "rect",
+           {{"x", num(box.min().x())},
+            {"y", num(-box.max().y())},
+            {"width", num(box.sizes().x())},
+            {"height", num(box.sizes().y())},
+            {"fill", "white"}});
   // Laser points, one dot per `dot` square.
   std::unordered_set<std::int64_t> cells;
   std::string dots;
   for (const ScanPoints& s : scans)
     for (const Eigen::Vector2d& p : s.points) {
-      const auto i = static_cast<std::int64_t>(std::floor(p.x() / dot)), j = static_cast<std::int64_t>(std::floor(p.y() / dot));
-      if (cells.insert((i << 32) ^ (j & 0xffffffff)).second) dots += svg::cat({"M", num(p.x()), " ", num(-p.y()), "h0"});
+      const auto i = static_cast<std::int64_t>(std::floor(p.x() / dot)),
+                 j = static_cast<std::int64_t>(std::floor(p.y() / dot));
+      if (cells.insert((i << 32) ^ (j & 0xffffffff)).second)
+        dots += svg::cat({"M", num(p.x()), " ", num(-p.y()), "h0"});
     }
-  svg::add(root, "path", {{"stroke", "#999"}, {"stroke-linecap", "round"}, {"stroke-width", num(std::max(dot, 1.2 * px))},
-                          {"d", dots}});
+  svg::add(
+      root, "path",
+      {{"stroke", "#999"}, {"stroke-linecap", "round"}, {"stroke-width", num(std::max(dot, 1.2 * px))}, {"d", dots}});
   const std::string r = num(2.5 * px), w = num(1.5 * px);
   for (const Feature& f : map.features) {
     const Target& t = f.target;
     switch (t.type) {
       case TargetType::Plane:
-        svg::add(root, "line", {{"x1", num(t.a.x())}, {"y1", num(-t.a.y())}, {"x2", num(t.b.x())}, {"y2", num(-t.b.y())},
-                                {"stroke", "#1f5fbf"}, {"stroke-width", w}});
+        svg::add(root, "line",
+                 {{"x1", num(t.a.x())},
+                  {"y1", num(-t.a.y())},
+                  {"x2", num(t.b.x())},
+                  {"y2", num(-t.b.y())},
+                  {"stroke", "#1f5fbf"},
+                  {"stroke-width", w}});
         break;
       case TargetType::Corner:
       case TargetType::Edge:
-        svg::add(root, "circle", {{"cx", num(t.a.x())}, {"cy", num(-t.a.y())}, {"r", r},
-                                  {"fill", t.type == TargetType::Corner ? "#d62728" : "#ff9f1c"}});
+        svg::add(root, "circle",
+                 {{"cx", num(t.a.x())},
+                  {"cy", num(-t.a.y())},
+                  {"r", r},
+                  {"fill", t.type == TargetType::Corner ? "#d62728" : "#ff9f1c"}});
         break;
       case TargetType::Cylinder:
-        svg::add(root, "circle", {{"cx", num(t.a.x())}, {"cy", num(-t.a.y())}, {"r", num(t.radius)}, {"fill", "none"},
-                                  {"stroke", "#2ca02c"}, {"stroke-width", w}});
+        svg::add(root, "circle",
+                 {{"cx", num(t.a.x())},
+                  {"cy", num(-t.a.y())},
+                  {"r", num(t.radius)},
+                  {"fill", "none"},
+                  {"stroke", "#2ca02c"},
+                  {"stroke-width", w}});
         break;
     }
   }
   // Legend, top left.
   const double size = 14.0 * px;
-  svg::add_text(root, "text",
-                map.name + ": walls (blue), corners (red), edges (orange), cylinders (green) over the laser points (grey)",
-                {{"x", num(box.min().x() + 10.0 * px)}, {"y", num(-(box.max().y() - 10.0 * px - size))}, {"font-size", num(size)}});
+  svg::add_text(
+      root, "text",
+      map.name + ": walls (blue), corners (red), edges (orange), cylinders (green) over the laser points (grey)",
+      {{"x", num(box.min().x() + 10.0 * px)},
+       {"y", num(-(box.max().y() - 10.0 * px - size))},
+       {"font-size", num(size)}});
   return svg::to_string(doc);
 }
 

@@ -42,20 +42,28 @@ Outcome outcome(const SegmentOutcome& o) {
 
 const char* to_string(Outcome o) {
   switch (o) {
-    case Outcome::Top1: return "top-1";
-    case Outcome::LowerRank: return "lower rank";
-    case Outcome::Wrong: return "wrong";
-    case Outcome::NoSolution: return "no solution";
+    case Outcome::Top1:
+      return "top-1";
+    case Outcome::LowerRank:
+      return "lower rank";
+    case Outcome::Wrong:
+      return "wrong";
+    case Outcome::NoSolution:
+      return "no solution";
   }
   return "";
 }
 
 const char* colour(Outcome o) {
   switch (o) {
-    case Outcome::Top1: return "#2ca02c";
-    case Outcome::LowerRank: return "#ff9f1c";
-    case Outcome::Wrong: return "#d62728";
-    case Outcome::NoSolution: return "#999999";
+    case Outcome::Top1:
+      return "#2ca02c";
+    case Outcome::LowerRank:
+      return "#ff9f1c";
+    case Outcome::Wrong:
+      return "#d62728";
+    case Outcome::NoSolution:
+      return "#999999";
   }
   return kInk;
 }
@@ -82,25 +90,38 @@ pugi::xml_node outcome_plot(pugi::xml_node parent, const std::vector<SegmentOutc
     const Outcome c = outcome(outcomes[i]);
     ++counts[static_cast<int>(c)];
     const double v = outcomes[i].solutions == 0 ? 0.3 : std::min(outcomes[i].solutions, most);
-    add(bars, "rect", {{"x", num(left + i * bar)}, {"y", num(top + h - h * v / most)}, {"width", num(std::max(0.5, 0.85 * bar))},
-                       {"height", num(h * v / most)}, {"fill", colour(c)}});
+    add(bars, "rect",
+        {{"x", num(left + i * bar)},
+         {"y", num(top + h - h * v / most)},
+         {"width", num(std::max(0.5, 0.85 * bar))},
+         {"height", num(h * v / most)},
+         {"fill", colour(c)}});
   }
   axis_line(root, left, top + h, left + w, top + h, kInk);
   for (int t = 0; t < 5 && !outcomes.empty(); ++t) {  // a few ticks, labelled with segments' last frames
-    const std::size_t i = std::min(outcomes.size() - 1, static_cast<std::size_t>(t * (outcomes.size() - 1) / 4.0 + 0.5));
-    add_text(root, "text", std::to_string(outcomes[i].last), {{"x", num(left + (i + 0.5) * bar)}, {"y", num(top + h + 14)}, {"text-anchor", "middle"}});
+    const std::size_t i =
+        std::min(outcomes.size() - 1, static_cast<std::size_t>(t * (outcomes.size() - 1) / 4.0 + 0.5));
+    add_text(root, "text", std::to_string(outcomes[i].last),
+             {{"x", num(left + (i + 0.5) * bar)}, {"y", num(top + h + 14)}, {"text-anchor", "middle"}});
   }
-  add_text(root, "text", "segments in log order (last frame); bar height: solutions", {{"x", num(left + w / 2)}, {"y", num(height - 4)}, {"text-anchor", "middle"}});
+  add_text(root, "text", "segments in log order (last frame); bar height: solutions",
+           {{"x", num(left + w / 2)}, {"y", num(height - 4)}, {"text-anchor", "middle"}});
   for (int c = 0; c < 4; ++c) {
     const double y = top + 8 + 18 * c;
-    add(root, "rect", {{"x", num(left + w + 16)}, {"y", num(y - 8)}, {"width", "10"}, {"height", "10"}, {"fill", colour(Outcome(c))}});
-    add_text(root, "text", std::string(to_string(Outcome(c))) + " (" + std::to_string(counts[c]) + ")", {{"x", num(left + w + 32)}, {"y", num(y + 1)}});
+    add(root, "rect",
+        {{"x", num(left + w + 16)},
+         {"y", num(y - 8)},
+         {"width", "10"},
+         {"height", "10"},
+         {"fill", colour(Outcome(c))}});
+    add_text(root, "text", std::string(to_string(Outcome(c))) + " (" + std::to_string(counts[c]) + ")",
+             {{"x", num(left + w + 32)}, {"y", num(y + 1)}});
   }
   return root;
 }
 
-pugi::xml_node cdf_plot(pugi::xml_node parent, const std::vector<double>& values, double threshold, double lo, double hi,
-                        const std::string& x_label) {
+pugi::xml_node cdf_plot(pugi::xml_node parent, const std::vector<double>& values, double threshold, double lo,
+                        double hi, const std::string& x_label) {
   const double width = 440, height = 250, left = 44, right = 14, top = 14, bottom = 40;
   const double w = width - left - right, h = height - top - bottom;
   pugi::xml_node root = svg::open_svg(parent, width, height);
@@ -132,12 +153,19 @@ pugi::xml_node cdf_plot(pugi::xml_node parent, const std::vector<double>& values
     d += svg::cat({"H", num(x_of(hi))});
     add(root, "path", {{"class", "cdf"}, {"d", d}, {"fill", "none"}, {"stroke", "#1f4fd1"}, {"stroke-width", "2"}});
   } else {
-    add_text(root, "text", "no solutions", {{"x", num(left + w / 2)}, {"y", num(top + h / 2)}, {"text-anchor", "middle"}});
+    add_text(root, "text", "no solutions",
+             {{"x", num(left + w / 2)}, {"y", num(top + h / 2)}, {"text-anchor", "middle"}});
   }
   const double within = n > 0 ? std::upper_bound(v.begin(), v.end(), threshold) - v.begin() : 0;
-  add(root, "line", {{"x1", num(x_of(threshold))}, {"y1", num(top)}, {"x2", num(x_of(threshold))}, {"y2", num(top + h)},
-                     {"stroke", "#d62728"}, {"stroke-dasharray", "4 3"}});
-  add_text(root, "text", "threshold " + tick_text(threshold) + ": " + percent_text(n > 0 ? 100.0 * within / n : 0.0) + " % within",
+  add(root, "line",
+      {{"x1", num(x_of(threshold))},
+       {"y1", num(top)},
+       {"x2", num(x_of(threshold))},
+       {"y2", num(top + h)},
+       {"stroke", "#d62728"},
+       {"stroke-dasharray", "4 3"}});
+  add_text(root, "text",
+           "threshold " + tick_text(threshold) + ": " + percent_text(n > 0 ? 100.0 * within / n : 0.0) + " % within",
            {{"x", num(x_of(threshold) + 4)}, {"y", num(top + 12)}, {"fill", "#d62728"}});
   return root;
 }

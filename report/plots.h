@@ -1,9 +1,10 @@
 #pragma once
 // The plots of the evaluation report (report.h) as SVG: how each segment came out along the log,
 // and the distribution of top-1 errors against the success threshold.
-#include <pugixml.hpp>
 #include <string>
 #include <vector>
+
+#include <pugixml.hpp>
 
 #include "evaluation/evaluate.h"
 

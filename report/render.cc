@@ -39,7 +39,9 @@ struct Canvas {
   Eigen::AlignedBox2d view;
   double scale = 1.0, left = kMargin, top = kMargin;
 
-  P operator()(const P& p) const { return {left + (p.x() - view.min().x()) * scale, top + (view.max().y() - p.y()) * scale}; }
+  P operator()(const P& p) const {
+    return {left + (p.x() - view.min().x()) * scale, top + (view.max().y() - p.y()) * scale};
+  }
   // A length of `metres` on the map in pixels, kept within [lo, hi] so marks stay readable.
   double px(double metres, double lo, double hi) const { return std::clamp(metres * scale, lo, hi); }
 };
@@ -56,7 +58,8 @@ void line(pugi::xml_node g, const P& a, const P& b, const char* cls = nullptr) {
   classed(add(g, "line", {{"x1", num(a.x())}, {"y1", num(a.y())}, {"x2", num(b.x())}, {"y2", num(b.y())}}), cls);
 }
 void square(pugi::xml_node g, const P& p, double h, const char* cls) {
-  classed(add(g, "rect", {{"x", num(p.x() - h)}, {"y", num(p.y() - h)}, {"width", num(2 * h)}, {"height", num(2 * h)}}), cls);
+  classed(add(g, "rect", {{"x", num(p.x() - h)}, {"y", num(p.y() - h)}, {"width", num(2 * h)}, {"height", num(2 * h)}}),
+          cls);
 }
 void diamond(pugi::xml_node g, const P& p, double h, const char* cls) {
   const std::string d = svg::cat({"M", num(p.x()), " ", num(p.y() - h), "L", num(p.x() + h), " ", num(p.y()), "L",
@@ -84,28 +87,44 @@ void robot(pugi::xml_node parent, const P& p, double theta, double r, const char
   circle(g, p, r, "outline");
   line(g, p, p + r * dir(theta));
   if (!label.empty())
-    svg::add_text(g, "text", label, {{"x", num(p.x() + 0.75 * r + 2)}, {"y", num(dashed ? p.y() + 0.75 * r + kFont : p.y() - 0.75 * r - 2)}, {"fill", stroke},
-                                     {"stroke", "none"}, {"font-size", num(kFont)}, {"font-weight", "bold"}});
+    svg::add_text(g, "text", label,
+                  {{"x", num(p.x() + 0.75 * r + 2)},
+                   {"y", num(dashed ? p.y() + 0.75 * r + kFont : p.y() - 0.75 * r - 2)},
+                   {"fill", stroke},
+                   {"stroke", "none"},
+                   {"font-size", num(kFont)},
+                   {"font-weight", "bold"}});
 }
 
 // One feature of `map` (in its own frame, placed at `at`).
 void feature(pugi::xml_node g, const Target& t, const Pose2& at, const Canvas& c) {
   const double h = c.px(0.08, 1.2, 5.0);
   switch (t.type) {
-    case TargetType::Plane: line(g, c(at.transform(t.a)), c(at.transform(t.b)), "plane"); break;
-    case TargetType::Corner: square(g, c(at.transform(t.a)), h, "corner"); break;
-    case TargetType::Edge: diamond(g, c(at.transform(t.a)), 1.3 * h, "edge"); break;
-    case TargetType::Cylinder: circle(g, c(at.transform(t.a)), std::max(2.0, t.radius * c.scale), "cylinder"); break;
+    case TargetType::Plane:
+      line(g, c(at.transform(t.a)), c(at.transform(t.b)), "plane");
+      break;
+    case TargetType::Corner:
+      square(g, c(at.transform(t.a)), h, "corner");
+      break;
+    case TargetType::Edge:
+      diamond(g, c(at.transform(t.a)), 1.3 * h, "edge");
+      break;
+    case TargetType::Cylinder:
+      circle(g, c(at.transform(t.a)), std::max(2.0, t.radius * c.scale), "cylinder");
+      break;
   }
 }
 
-void features(pugi::xml_node parent, const FeatureMap& map, const Pose2& at, const Canvas& c, const char* cls, bool local) {
+void features(pugi::xml_node parent, const FeatureMap& map, const Pose2& at, const Canvas& c, const char* cls,
+              bool local) {
   const double wall = c.px(0.04, 1.0, 3.0) * (local ? 1.6 : 1.0);
   pugi::xml_node g = add(parent, "g", {{"class", cls}, {"stroke-linecap", "round"}});
   if (local) g.append_attribute("opacity").set_value("0.8");
   pugi::xml_node planes = add(g, "g", {{"stroke", local ? colour::local : colour::wall}, {"stroke-width", num(wall)}});
-  pugi::xml_node cylinders = add(g, "g", {{"stroke", local ? colour::local : colour::cylinder},
-                                          {"fill", local ? "none" : colour::cylinder_fill}, {"stroke-width", "1"}});
+  pugi::xml_node cylinders = add(g, "g",
+                                 {{"stroke", local ? colour::local : colour::cylinder},
+                                  {"fill", local ? "none" : colour::cylinder_fill},
+                                  {"stroke-width", "1"}});
   pugi::xml_node corners = add(g, "g", {{"fill", local ? colour::local : colour::corner}});
   pugi::xml_node edges = add(g, "g", {{"fill", local ? colour::local : colour::edge}});
   pugi::xml_node groups[4] = {planes, corners, edges, cylinders};  // by TargetType
@@ -133,7 +152,8 @@ void returns(pugi::xml_node parent, const RenderInput& in, const Pose2& robot_po
   const double n = static_cast<double>(in.observations.size());
   pugi::xml_node g = add(parent, "g", {{"class", "returns"}, {"fill", "none"}});
   if (n > 60) g.append_attribute("opacity").set_value(num(std::max(0.15, std::sqrt(60 / n))).c_str());
-  pugi::xml_node links = add(g, "g", {{"stroke", colour::matched}, {"stroke-width", num(0.6 * width)}, {"stroke-dasharray", "3 2"}});
+  pugi::xml_node links =
+      add(g, "g", {{"stroke", colour::matched}, {"stroke-width", num(0.6 * width)}, {"stroke-dasharray", "3 2"}});
   pugi::xml_node unmatched = add(g, "g", {{"stroke", colour::ret}, {"stroke-width", num(width)}});
   pugi::xml_node hits = add(g, "g", {{"stroke", colour::matched}, {"stroke-width", num(1.6 * width)}});
   const bool segment = !in.observations.empty() && in.observations.front().frame != in.observations.back().frame;
@@ -199,20 +219,46 @@ double legend(pugi::xml_node parent, const RenderInput& in, const Canvas& c, dou
       const P p{x + 9, y};
       pugi::xml_node s = add(g, "g");
       switch (it.kind) {
-        case 0: s.append_attribute("stroke").set_value(colour::wall); s.append_attribute("stroke-width").set_value("2");
-                line(s, p - P(9, 0), p + P(9, 0)); break;
-        case 1: s.append_attribute("fill").set_value(colour::corner); square(s, p, 4, nullptr); break;
-        case 2: s.append_attribute("fill").set_value(colour::edge); diamond(s, p, 5, nullptr); break;
-        case 3: s.append_attribute("fill").set_value(colour::cylinder_fill); s.append_attribute("stroke").set_value(colour::cylinder);
-                circle(s, p, 5, nullptr); break;
-        case 4: s.append_attribute("fill").set_value("none"); s.append_attribute("stroke").set_value(colour::ret);
-                arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr); break;
-        case 5: s.append_attribute("fill").set_value("none"); s.append_attribute("stroke").set_value(colour::matched);
-                s.append_attribute("stroke-width").set_value("1.5"); arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr); break;
-        case 6: robot(s, p, 0.0, 6, "", colour::best, "", false); break;
-        case 7: robot(s, p, 0.0, 6, "", colour::truth, "", true); break;
-        case 8: s.append_attribute("stroke").set_value(colour::local); s.append_attribute("stroke-width").set_value("3");
-                line(s, p - P(9, 0), p + P(9, 0)); break;
+        case 0:
+          s.append_attribute("stroke").set_value(colour::wall);
+          s.append_attribute("stroke-width").set_value("2");
+          line(s, p - P(9, 0), p + P(9, 0));
+          break;
+        case 1:
+          s.append_attribute("fill").set_value(colour::corner);
+          square(s, p, 4, nullptr);
+          break;
+        case 2:
+          s.append_attribute("fill").set_value(colour::edge);
+          diamond(s, p, 5, nullptr);
+          break;
+        case 3:
+          s.append_attribute("fill").set_value(colour::cylinder_fill);
+          s.append_attribute("stroke").set_value(colour::cylinder);
+          circle(s, p, 5, nullptr);
+          break;
+        case 4:
+          s.append_attribute("fill").set_value("none");
+          s.append_attribute("stroke").set_value(colour::ret);
+          arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr);
+          break;
+        case 5:
+          s.append_attribute("fill").set_value("none");
+          s.append_attribute("stroke").set_value(colour::matched);
+          s.append_attribute("stroke-width").set_value("1.5");
+          arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr);
+          break;
+        case 6:
+          robot(s, p, 0.0, 6, "", colour::best, "", false);
+          break;
+        case 7:
+          robot(s, p, 0.0, 6, "", colour::truth, "", true);
+          break;
+        case 8:
+          s.append_attribute("stroke").set_value(colour::local);
+          s.append_attribute("stroke-width").set_value("3");
+          line(s, p - P(9, 0), p + P(9, 0));
+          break;
       }
       svg::add_text(g, "text", it.label, {{"x", num(x + 24)}, {"y", num(y + 4)}, {"fill", "#222222"}});
     }
@@ -224,8 +270,12 @@ double legend(pugi::xml_node parent, const RenderInput& in, const Canvas& c, dou
     line(s, {x0, yb}, {x1, yb});
     line(s, {x0, yb - 4}, {x0, yb + 4});
     line(s, {x1, yb - 4}, {x1, yb + 4});
-    svg::add_text(s, "text", metres_text(bar_m), {{"x", num((x0 + x1) / 2)}, {"y", num(yb - 6)}, {"stroke", "none"},
-                                                  {"fill", "#222222"}, {"text-anchor", "middle"}});
+    svg::add_text(s, "text", metres_text(bar_m),
+                  {{"x", num((x0 + x1) / 2)},
+                   {"y", num(yb - 6)},
+                   {"stroke", "none"},
+                   {"fill", "#222222"},
+                   {"text-anchor", "middle"}});
   }
   return y + kRow / 2 - y0 + 6;  // the legend's height
 }
@@ -265,14 +315,17 @@ std::optional<Pose2> returns_pose(const RenderInput& in, const RenderConfig& con
 
 pugi::xml_node render_svg(pugi::xml_node parent, const RenderInput& in, const RenderConfig& config) {
   if (!in.map || in.map->features.empty()) throw ConfigError("render: a map with features is required");
-  if (!(config.width >= 100.0 && config.width <= 20000.0)) throw ConfigError("render: width must be in [100, 20000] pixels");
-  if (!(config.beta > 0.0 && config.beta < 2 * std::numbers::pi)) throw ConfigError("render: beta must be in (0, 360) degrees");
+  if (!(config.width >= 100.0 && config.width <= 20000.0))
+    throw ConfigError("render: width must be in [100, 20000] pixels");
+  if (!(config.beta > 0.0 && config.beta < 2 * std::numbers::pi))
+    throw ConfigError("render: beta must be in (0, 360) degrees");
   if (!(config.robot_radius > 0.0) || config.max_solutions < 0 || config.returns_at < 0)
     throw ConfigError("render: robot_radius > 0, max_solutions >= 0 and returns_at >= 0 are required");
   Canvas c;
   c.view = config.view ? *config.view : default_view(in, config);
   const P size = c.view.sizes();
-  if (!(size.x() > 0.0 && size.y() > 0.0 && size.allFinite())) throw ConfigError("render: the view must have a positive width and height");
+  if (!(size.x() > 0.0 && size.y() > 0.0 && size.allFinite()))
+    throw ConfigError("render: the view must have a positive width and height");
   c.scale = (config.width - 2 * kMargin) / size.x();
   const double title = config.title.empty() ? 0.0 : kTitle;
   const double map_height = std::min(size.y() * c.scale + 2 * kMargin, 4.0 * config.width);
@@ -280,14 +333,17 @@ pugi::xml_node render_svg(pugi::xml_node parent, const RenderInput& in, const Re
   pugi::xml_node root = svg::open_svg(parent, config.width, title + map_height + legend_height);
   add(root, "rect", {{"width", "100%"}, {"height", "100%"}, {"fill", "white"}});
   if (title > 0.0)
-    svg::add_text(root, "text", config.title, {{"x", num(kMargin)}, {"y", num(kTitle - 7)}, {"font-size", "14"}, {"fill", "#222222"}});
+    svg::add_text(root, "text", config.title,
+                  {{"x", num(kMargin)}, {"y", num(kTitle - 7)}, {"font-size", "14"}, {"fill", "#222222"}});
 
   // The map area is a nested <svg>: it clips arcs that reach past the view without needing ids,
   // which must be unique when several pictures share one HTML page.
-  pugi::xml_node area = add(root, "svg", {{"x", "0"}, {"y", num(title)}, {"width", num(config.width)}, {"height", num(map_height)}});
+  pugi::xml_node area =
+      add(root, "svg", {{"x", "0"}, {"y", num(title)}, {"width", num(config.width)}, {"height", num(map_height)}});
   features(area, *in.map, Pose2{}, c, "map", false);
   const std::optional<Pose2> at = returns_pose(in, config);
-  const bool at_solution = at && in.result && config.returns_at >= 1 && config.returns_at <= static_cast<int>(in.result->solutions.size());
+  const bool at_solution =
+      at && in.result && config.returns_at >= 1 && config.returns_at <= static_cast<int>(in.result->solutions.size());
   if (at && !in.observations.empty())
     returns(area, in, *at, at_solution ? &in.result->solutions[config.returns_at - 1] : nullptr, config, c);
   if (in.local_map) features(area, *in.local_map, in.local_pose, c, "local", true);
@@ -299,7 +355,8 @@ pugi::xml_node render_svg(pugi::xml_node parent, const RenderInput& in, const Re
     const int n = std::min<int>(config.max_solutions, static_cast<int>(in.result->solutions.size()));
     for (int k = n - 1; k >= 0; --k) {  // the best drawn last, on top
       const Pose2& p = in.result->solutions[k].pose;
-      robot(g, c(p.translation()), p.theta, r, "solution", k == 0 ? colour::best : colour::other, std::to_string(k + 1), false);
+      robot(g, c(p.translation()), p.theta, r, "solution", k == 0 ? colour::best : colour::other, std::to_string(k + 1),
+            false);
     }
   }
   legend(root, in, c, config.width, title + map_height, true);

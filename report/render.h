@@ -8,11 +8,12 @@
 //
 // The picture is in pixels (y up on the map, down on the page); line widths and marks grow with
 // the scale but stay within a few pixels, so a 250 m corridor and a 2 m box both read.
-#include <Eigen/Geometry>
 #include <optional>
-#include <pugixml.hpp>
 #include <span>
 #include <string>
+
+#include <Eigen/Geometry>
+#include <pugixml.hpp>
 
 #include "data/observations.h"
 #include "maps/feature_map.h"
@@ -22,12 +23,12 @@ namespace echoloc {
 
 struct RenderConfig {
   double beta = 50.0 * std::numbers::pi / 180.0;  // visibility angle of the arcs, full width (Eq. 3.2)
-  double width = 960.0;           // pixels; the height follows the view
-  double robot_radius = 0.26;     // metres (a B21's ring radius)
-  int max_solutions = 12;         // robot outlines drawn, best first
-  int returns_at = 1;             // rank of the solution the returns hang from; 0: the truth
-  std::optional<Eigen::AlignedBox2d> view;  // metres; default: the map, truth and solutions
-  std::string title;              // a line above the picture ("" for none)
+  double width = 960.0;                           // pixels; the height follows the view
+  double robot_radius = 0.26;                     // metres (a B21's ring radius)
+  int max_solutions = 12;                         // robot outlines drawn, best first
+  int returns_at = 1;                             // rank of the solution the returns hang from; 0: the truth
+  std::optional<Eigen::AlignedBox2d> view;        // metres; default: the map, truth and solutions
+  std::string title;                              // a line above the picture ("" for none)
 };
 
 // What one picture shows. Only the map is required.

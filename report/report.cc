@@ -124,19 +124,27 @@ void plots_section(pugi::xml_node body, const std::vector<SegmentOutcome>& outco
     }
   pugi::xml_node div = add(body, "div", {{"class", "plots"}});
   cdf_plot(div, position, ec.success_xy, 1e-3, 100.0, "position error (m), fraction of segments with a solution");
-  cdf_plot(div, heading, ec.success_theta * kDeg, 1e-2, 180.0, "heading error (deg), fraction of segments with a solution");
+  cdf_plot(div, heading, ec.success_theta * kDeg, 1e-2, 180.0,
+           "heading error (deg), fraction of segments with a solution");
 }
 
 std::string case_id(std::size_t i) { return std::string("case-").append(std::to_string(i)); }
 
-void segments_section(pugi::xml_node body, const std::vector<SegmentOutcome>& outcomes, const std::vector<bool>& drawn) {
+void segments_section(pugi::xml_node body, const std::vector<SegmentOutcome>& outcomes,
+                      const std::vector<bool>& drawn) {
   add_text(body, "h2", "Segments");
   add_text(body, "p", "Click a column to sort by it; a picture link leads to the case below.");
   pugi::xml_node table = add(body, "table", {{"id", "segments"}, {"class", "segments"}});
   pugi::xml_node head = add(add(table, "thead"), "tr");
-  const char* columns[][2] = {{"#", "number"}, {"frames", "number"}, {"outcome", "text"}, {"solutions", "number"},
-                              {"correct rank", "number"}, {"position error (m)", "number"}, {"heading error (deg)", "number"},
-                              {"time (ms)", "number"}, {"picture", "text"}};
+  const char* columns[][2] = {{"#", "number"},
+                              {"frames", "number"},
+                              {"outcome", "text"},
+                              {"solutions", "number"},
+                              {"correct rank", "number"},
+                              {"position error (m)", "number"},
+                              {"heading error (deg)", "number"},
+                              {"time (ms)", "number"},
+                              {"picture", "text"}};
   for (const auto& c : columns) add_text(head, "th", c[0], {{"data-type", c[1]}, {"class", c[1]}});
   pugi::xml_node tbody = add(table, "tbody");
   auto cell = [](pugi::xml_node tr, const std::string& text, double v) {
@@ -146,32 +154,39 @@ void segments_section(pugi::xml_node body, const std::vector<SegmentOutcome>& ou
     const SegmentOutcome& o = outcomes[i];
     pugi::xml_node tr = add(tbody, "tr");
     cell(tr, std::to_string(i), double(i));
-    cell(tr, o.first == o.last ? std::to_string(o.last) : std::to_string(o.first) + ".." + std::to_string(o.last), o.last);
+    cell(tr, o.first == o.last ? std::to_string(o.last) : std::to_string(o.first) + ".." + std::to_string(o.last),
+         o.last);
     const Outcome c = outcome(o);
     std::string cls = to_string(c);
     for (char& ch : cls) ch = ch == ' ' ? '-' : ch;
     add_text(tr, "td", to_string(c), {{"class", "text " + cls}});
     cell(tr, std::to_string(o.solutions), o.solutions);
-    cell(tr, o.correct_rank ? std::to_string(o.correct_rank) : "-", o.correct_rank ? double(o.correct_rank) : std::numeric_limits<double>::quiet_NaN());
+    cell(tr, o.correct_rank ? std::to_string(o.correct_rank) : "-",
+         o.correct_rank ? double(o.correct_rank) : std::numeric_limits<double>::quiet_NaN());
     cell(tr, fixed(o.position_error, 3), o.position_error);
     cell(tr, fixed(o.heading_error * kDeg, 2), o.heading_error * kDeg);
     cell(tr, fixed(o.elapsed_ms, 1), o.elapsed_ms);
     pugi::xml_node td = add(tr, "td", {{"class", "text"}});
     std::string href = "#";
     href += case_id(i);
-    if (drawn[i]) add_text(td, "a", "picture", {{"href", href}});
-    else td.append_child(pugi::node_pcdata).set_value(pictured(o) ? "(not drawn)" : "-");
+    if (drawn[i])
+      add_text(td, "a", "picture", {{"href", href}});
+    else
+      td.append_child(pugi::node_pcdata).set_value(pictured(o) ? "(not drawn)" : "-");
   }
 }
 
-void cases_section(pugi::xml_node body, const FeatureMap& map, const SonarLog& log, const std::vector<SegmentOutcome>& outcomes,
-                   const std::vector<bool>& drawn, const ReportConfig& config) {
+void cases_section(pugi::xml_node body, const FeatureMap& map, const SonarLog& log,
+                   const std::vector<SegmentOutcome>& outcomes, const std::vector<bool>& drawn,
+                   const ReportConfig& config) {
   add_text(body, "h2", "Failures and ambiguous cases");
   int shown = 0, cases = 0;
   for (std::size_t i = 0; i < outcomes.size(); ++i) cases += pictured(outcomes[i]);
-  add_text(body, "p", std::to_string(cases) + " segments failed (top solution not correct) or were ambiguous (two or more "
-                      "solutions). Returns are drawn at the top solution (matched ones in red, linked to their "
-                      "feature), the truth dashed in green.");
+  add_text(body, "p",
+           std::to_string(cases) +
+               " segments failed (top solution not correct) or were ambiguous (two or more "
+               "solutions). Returns are drawn at the top solution (matched ones in red, linked to their "
+               "feature), the truth dashed in green.");
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     if (!drawn[i]) continue;
     ++shown;
@@ -179,11 +194,13 @@ void cases_section(pugi::xml_node body, const FeatureMap& map, const SonarLog& l
     pugi::xml_node section = add(body, "section", {{"class", "case"}, {"id", case_id(i)}});
     const std::string frames = o.first == o.last ? "frame " + std::to_string(o.last)
                                                  : "frames " + std::to_string(o.first) + ".." + std::to_string(o.last);
-    add_text(section, "h3", "Segment " + std::to_string(i) + ", " + frames + ": " + to_string(outcome(o)) + ", " +
-                                std::to_string(o.solutions) + (o.solutions == 1 ? " solution" : " solutions"));
+    add_text(section, "h3",
+             "Segment " + std::to_string(i) + ", " + frames + ": " + to_string(outcome(o)) + ", " +
+                 std::to_string(o.solutions) + (o.solutions == 1 ? " solution" : " solutions"));
     if (o.solutions > 0)
-      add_text(section, "p", "top solution off by " + fixed(o.position_error, 3) + " m and " + fixed(o.heading_error * kDeg, 1) +
-                                 " deg" + (o.correct_rank > 1 ? "; the correct pose ranks " + std::to_string(o.correct_rank) : ""));
+      add_text(section, "p",
+               "top solution off by " + fixed(o.position_error, 3) + " m and " + fixed(o.heading_error * kDeg, 1) +
+                   " deg" + (o.correct_rank > 1 ? "; the correct pose ranks " + std::to_string(o.correct_rank) : ""));
     const std::vector<Observation> obs = observations(log, o.first, o.last);
     RenderInput in;
     in.map = &map;
@@ -193,7 +210,8 @@ void cases_section(pugi::xml_node body, const FeatureMap& map, const SonarLog& l
     render_svg(section, in, config.render);
   }
   if (shown < cases)
-    add_text(body, "p", std::to_string(cases - shown) + " more not drawn (at most " + std::to_string(config.max_pictures) + ").");
+    add_text(body, "p",
+             std::to_string(cases - shown) + " more not drawn (at most " + std::to_string(config.max_pictures) + ").");
 }
 
 }  // namespace
@@ -226,8 +244,9 @@ std::string html_report(const FeatureMap& map, const SonarLog& log, const std::v
     add_text(dl, "dd", value);
   }
   add_text(dl, "dt", "success");
-  add_text(dl, "dd", "within " + fixed(config.evaluation.success_xy, 3) + " m and " +
-                         fixed(config.evaluation.success_theta * kDeg, 1) + " deg of the truth");
+  add_text(dl, "dd",
+           "within " + fixed(config.evaluation.success_xy, 3) + " m and " +
+               fixed(config.evaluation.success_theta * kDeg, 1) + " deg of the truth");
   summary_section(body, summarize(outcomes));
   plots_section(body, outcomes, config.evaluation);
   segments_section(body, outcomes, drawn);
@@ -237,7 +256,8 @@ std::string html_report(const FeatureMap& map, const SonarLog& log, const std::v
   // HTML, not XML: no declaration, and no <x/> shorthand (an HTML parser reads <td/> as an
   // unclosed <td>); <meta> is the one void element written, and </meta> is ignored by parsers.
   std::ostringstream out;
-  doc.save(out, "", pugi::format_raw | pugi::format_no_declaration | pugi::format_no_empty_element_tags, pugi::encoding_utf8);
+  doc.save(out, "", pugi::format_raw | pugi::format_no_declaration | pugi::format_no_empty_element_tags,
+           pugi::encoding_utf8);
   return out.str();
 }
 

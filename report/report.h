@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "data/sonar_log.h"
-#include "maps/feature_map.h"
 #include "evaluation/evaluate.h"
+#include "maps/feature_map.h"
 #include "report/render.h"
 
 namespace echoloc {
@@ -18,9 +18,9 @@ namespace echoloc {
 struct ReportConfig {
   std::string title = "Echoloc evaluation";
   std::vector<std::pair<std::string, std::string>> details;  // (what, value) under the title: map, log, window...
-  EvaluationConfig evaluation;   // the success thresholds the outcomes were scored with
-  RenderConfig render = pictures();  // the pictures of failures and ambiguous cases
-  int max_pictures = 100;             // pictures drawn at most (the first in log order)
+  EvaluationConfig evaluation;                               // the success thresholds the outcomes were scored with
+  RenderConfig render = pictures();                          // the pictures of failures and ambiguous cases
+  int max_pictures = 100;                                    // pictures drawn at most (the first in log order)
 
   static RenderConfig pictures() {
     RenderConfig r;

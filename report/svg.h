@@ -3,10 +3,11 @@
 // escaped) for the pictures of render.h and the plots of report.h: elements with attributes,
 // and numbers written short.
 #include <initializer_list>
-#include <pugixml.hpp>
 #include <string>
 #include <string_view>
 #include <utility>
+
+#include <pugixml.hpp>
 
 namespace echoloc::svg {
 

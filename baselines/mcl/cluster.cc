@@ -13,16 +13,19 @@ using Cell = std::tuple<int, int, int>;  // x, y, heading bin
 
 }  // namespace
 
-std::vector<Solution> particle_clusters(const MclMap& map, std::span<const Pose2> particles, std::span<const double> weights,
-                                        std::span<const Pose2> sensors, std::span<const std::optional<double>> ranges,
-                                        const MclConfig& c, std::mt19937_64& rng) {
+std::vector<Solution> particle_clusters(const MclMap& map, std::span<const Pose2> particles,
+                                        std::span<const double> weights, std::span<const Pose2> sensors,
+                                        std::span<const std::optional<double>> ranges, const MclConfig& c,
+                                        std::mt19937_64& rng) {
   const int count = static_cast<int>(particles.size());
   const int heading_bins = std::max(1, static_cast<int>(std::round(2.0 * std::numbers::pi / c.cluster_theta)));
   std::map<Cell, std::vector<int>> cells;  // ordered: deterministic
   for (int i : low_variance_sample(weights, count, rng)) {
     const Pose2& p = particles[i];
-    const int h = std::min(heading_bins - 1, static_cast<int>((p.theta + std::numbers::pi) / (2.0 * std::numbers::pi) * heading_bins));
-    cells[{static_cast<int>(std::floor(p.x / c.cluster_xy)), static_cast<int>(std::floor(p.y / c.cluster_xy)), h}].push_back(i);
+    const int h = std::min(heading_bins - 1,
+                           static_cast<int>((p.theta + std::numbers::pi) / (2.0 * std::numbers::pi) * heading_bins));
+    cells[{static_cast<int>(std::floor(p.x / c.cluster_xy)), static_cast<int>(std::floor(p.y / c.cluster_xy)), h}]
+        .push_back(i);
   }
   std::vector<Solution> out;
   std::map<Cell, bool> seen;
@@ -67,7 +70,8 @@ std::vector<Solution> particle_clusters(const MclMap& map, std::span<const Pose2
     s.rms = s.matches ? std::sqrt(sq / s.matches) : 0.0;
     out.push_back(s);
   }
-  std::stable_sort(out.begin(), out.end(), [](const Solution& a, const Solution& b) { return a.cluster_size > b.cluster_size; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Solution& a, const Solution& b) { return a.cluster_size > b.cluster_size; });
   if (static_cast<int>(out.size()) > c.max_solutions) out.resize(c.max_solutions);
   return out;
 }

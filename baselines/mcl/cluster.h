@@ -12,14 +12,15 @@
 #include <span>
 #include <vector>
 
-#include "baselines/mcl/mcl.h"
 #include "baselines/mcl/map.h"
+#include "baselines/mcl/mcl.h"
 #include "relocation/solution.h"
 
 namespace echoloc {
 
-std::vector<Solution> particle_clusters(const MclMap& map, std::span<const Pose2> particles, std::span<const double> weights,
-                                        std::span<const Pose2> sensors, std::span<const std::optional<double>> ranges,
-                                        const MclConfig& config, std::mt19937_64& rng);
+std::vector<Solution> particle_clusters(const MclMap& map, std::span<const Pose2> particles,
+                                        std::span<const double> weights, std::span<const Pose2> sensors,
+                                        std::span<const std::optional<double>> ranges, const MclConfig& config,
+                                        std::mt19937_64& rng);
 
 }  // namespace echoloc

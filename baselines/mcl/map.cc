@@ -28,18 +28,22 @@ std::vector<std::uint8_t> dilated(const FreeGrid& g, int reach) {
   std::vector<std::uint8_t> rows(g.free.size(), 0), out(g.free.size(), 0);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
-      for (int d = -reach; d <= reach && !rows[std::size_t(j) * g.nx + i]; ++d) rows[std::size_t(j) * g.nx + i] = at(g.free, i + d, j);
+      for (int d = -reach; d <= reach && !rows[std::size_t(j) * g.nx + i]; ++d)
+        rows[std::size_t(j) * g.nx + i] = at(g.free, i + d, j);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
-      for (int d = -reach; d <= reach && !out[std::size_t(j) * g.nx + i]; ++d) out[std::size_t(j) * g.nx + i] = at(rows, i, j + d);
+      for (int d = -reach; d <= reach && !out[std::size_t(j) * g.nx + i]; ++d)
+        out[std::size_t(j) * g.nx + i] = at(rows, i, j + d);
   return out;
 }
 
 }  // namespace
 
 double MclMapConfig::cone(TargetType t) const {
-  const double b = t == TargetType::Plane ? beta_plane : t == TargetType::Corner ? beta_corner
-                 : t == TargetType::Edge  ? beta_edge  : beta_cylinder;
+  const double b = t == TargetType::Plane    ? beta_plane
+                   : t == TargetType::Corner ? beta_corner
+                   : t == TargetType::Edge   ? beta_edge
+                                             : beta_cylinder;
   return b > 0.0 ? b : beta;
 }
 
@@ -83,7 +87,8 @@ MclMap::MclMap(const FeatureMap& map, const MclMapConfig& config) : config_(conf
     if (row_of_cell_[cell] >= 0) fill_row(cell, table_.data() + std::size_t(row_of_cell_[cell]) * c.heading_bins);
 
   for (const Target& t : scene_.targets()) {
-    RangeTarget r{t.a, Eigen::Vector2d::Zero(), t.type == TargetType::Cylinder ? t.radius : 0.0, t.type == TargetType::Plane};
+    RangeTarget r{t.a, Eigen::Vector2d::Zero(), t.type == TargetType::Cylinder ? t.radius : 0.0,
+                  t.type == TargetType::Plane};
     if (r.plane) r.u = (t.b - t.a).normalized();
     ranges_.push_back(r);
   }
@@ -103,10 +108,12 @@ void MclMap::fill_row(int cell, std::uint16_t* bins) const {
   std::vector<Candidate> candidates;
   for (int k : near) {
     const Prediction p = target_geometry(s, scene_.targets()[k]);
-    if (p.visible() && p.range >= c.min_range && p.range <= c.max_range) candidates.push_back({p.range, p.theta_t, k, p.point});
+    if (p.visible() && p.range >= c.min_range && p.range <= c.max_range)
+      candidates.push_back({p.range, p.theta_t, k, p.point});
   }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.range < b.range || (a.range == b.range && a.target < b.target); });
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.range < b.range || (a.range == b.range && a.target < b.target);
+  });
   std::fill(bins, bins + nb, kNoEcho);
   const double width = 2.0 * kPi / nb;
   auto heading = [&](int b) { return -kPi + (b + 0.5) * width; };
@@ -142,7 +149,8 @@ bool MclMap::free(const Eigen::Vector2d& p) const {
 Pose2 MclMap::sample_free_pose(std::mt19937_64& rng) const {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int cell = free_list_[std::uniform_int_distribution<std::size_t>(0, free_list_.size() - 1)(rng)];
-  const Eigen::Vector2d p = grid_.origin + grid_.cell * Eigen::Vector2d(cell % grid_.nx + unit(rng), cell / grid_.nx + unit(rng));
+  const Eigen::Vector2d p =
+      grid_.origin + grid_.cell * Eigen::Vector2d(cell % grid_.nx + unit(rng), cell / grid_.nx + unit(rng));
   return {p.x(), p.y(), (2.0 * unit(rng) - 1.0) * kPi};
 }
 

@@ -15,12 +15,13 @@
 //    data/simulator.h's first_echo, batched over the headings of a cell). A particle's expected
 //    range is then the exact distance from its sensor to that target (Sec. 3.1), so position
 //    enters exactly and only the choice of target is quantised to the cell and the bin.
-#include <Eigen/Core>
 #include <cstdint>
 #include <numbers>
 #include <optional>
 #include <random>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "geometry/pose2.h"
 #include "geometry/scene.h"
@@ -35,12 +36,12 @@ struct MclMapConfig {
   // realistic sonar: planes 30, corners 40, edges 15, cylinders 30 degrees).
   double beta_plane = 0.0, beta_corner = 0.0, beta_edge = 0.0, beta_cylinder = 0.0;
   double cone(TargetType t) const;
-  double min_range = 0.0, max_range = 10.0;       // metres
-  double cell = 0.1;                              // metres: table resolution in x and y
-  int heading_bins = 72;                          // table resolution in sensor heading (5 deg)
-  double robot_radius = 0.3;                      // metres: a robot centre keeps this clear of walls
-  double sensor_reach = 0.5;                      // metres: the farthest a sensor is from the robot centre
-  double open_reach = 2.5;                        // metres: free space near the walls of an open map
+  double min_range = 0.0, max_range = 10.0;  // metres
+  double cell = 0.1;                         // metres: table resolution in x and y
+  int heading_bins = 72;                     // table resolution in sensor heading (5 deg)
+  double robot_radius = 0.3;                 // metres: a robot centre keeps this clear of walls
+  double sensor_reach = 0.5;                 // metres: the farthest a sensor is from the robot centre
+  double open_reach = 2.5;                   // metres: free space near the walls of an open map
 };
 
 class MclMap {
@@ -62,7 +63,9 @@ class MclMap {
   // The expected range of a sensor at `sensor` (map frame): the table's target at the sensor's
   // cell and heading bin, its range from the sensor's exact position; empty for no echo, or if
   // the sensor is off the table (in or behind a wall).
-  std::optional<double> expected_range(const Pose2& sensor) const { return expected_range(sensor.translation(), sensor.theta); }
+  std::optional<double> expected_range(const Pose2& sensor) const {
+    return expected_range(sensor.translation(), sensor.theta);
+  }
   std::optional<double> expected_range(const Eigen::Vector2d& position, double heading) const;
   // False if the sensor position is off the table.
   bool on_table(const Eigen::Vector2d& p) const { return row(p) >= 0; }
@@ -91,9 +94,9 @@ class MclMap {
   MclMapConfig config_;
   Scene scene_;
   FreeGrid grid_;
-  std::vector<int> free_list_;          // cells where the robot can be
-  std::vector<int> row_of_cell_;        // cell -> table row, -1 if off the table
-  std::vector<std::uint16_t> table_;    // rows x heading_bins target indices, kNoEcho: none
+  std::vector<int> free_list_;        // cells where the robot can be
+  std::vector<int> row_of_cell_;      // cell -> table row, -1 if off the table
+  std::vector<std::uint16_t> table_;  // rows x heading_bins target indices, kNoEcho: none
   std::vector<RangeTarget> ranges_;
 };
 

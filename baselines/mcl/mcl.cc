@@ -8,8 +8,8 @@
 #include <thread>
 #include <unordered_set>
 
-#include "geometry/errors.h"
 #include "baselines/mcl/cluster.h"
+#include "geometry/errors.h"
 
 namespace echoloc {
 namespace {
@@ -36,8 +36,9 @@ double log_likelihood(const MclMap& map, const BeamModel& beam, std::span<const 
 
 // Adds each particle's log-likelihood for frame `z` to its log-weight, on `threads` threads
 // (disjoint slices: the result does not depend on the thread count).
-void weigh(const MclMap& map, const BeamModel& beam, std::span<const Pose2> sensors, std::span<const std::optional<double>> z,
-           std::span<const Pose2> particles, double exponent, std::vector<double>& log_w, int threads) {
+void weigh(const MclMap& map, const BeamModel& beam, std::span<const Pose2> sensors,
+           std::span<const std::optional<double>> z, std::span<const Pose2> particles, double exponent,
+           std::vector<double>& log_w, int threads) {
   auto slice = [&](std::size_t lo, std::size_t hi) {
     for (std::size_t k = lo; k < hi; ++k) log_w[k] += exponent * log_likelihood(map, beam, sensors, z, particles[k]);
   };
@@ -69,17 +70,22 @@ std::vector<Pose2> kld_sample(const std::vector<Pose2>& particles, const std::ve
   std::vector<double> cumulative(weights.size());
   std::partial_sum(weights.begin(), weights.end(), cumulative.begin());
   std::uniform_real_distribution<double> unit(0.0, cumulative.back());
-  auto cell = [](double v, double size) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0x1FFFFF); };
+  auto cell = [](double v, double size) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size)) & 0x1FFFFF);
+  };
   std::unordered_set<std::uint64_t> bins;
   std::vector<std::pair<std::size_t, Pose2>> drawn;  // (parent, sample)
   double needed = c.kld_min_particles;
-  while ((drawn.size() < needed || drawn.size() < std::size_t(c.kld_min_particles)) && drawn.size() < std::size_t(c.particles)) {
-    const std::size_t parent = std::min<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), unit(rng)) - cumulative.begin(),
-                                                     particles.size() - 1);
+  while ((drawn.size() < needed || drawn.size() < std::size_t(c.kld_min_particles)) &&
+         drawn.size() < std::size_t(c.particles)) {
+    const std::size_t parent = std::min<std::size_t>(
+        std::upper_bound(cumulative.begin(), cumulative.end(), unit(rng)) - cumulative.begin(), particles.size() - 1);
     const Pose2 x = sample_motion_model_odometry(particles[parent], u, c.motion, rng);
     drawn.emplace_back(parent, x);
-    const std::uint64_t key = cell(x.x, c.kld_bin_xy) << 42 | cell(x.y, c.kld_bin_xy) << 21 | cell(x.theta + std::numbers::pi, c.kld_bin_theta);
-    if (bins.insert(key).second && bins.size() > 1) needed = kld_sample_bound(static_cast<int>(bins.size()), c.kld_epsilon, c.kld_z);
+    const std::uint64_t key = cell(x.x, c.kld_bin_xy) << 42 | cell(x.y, c.kld_bin_xy) << 21 |
+                              cell(x.theta + std::numbers::pi, c.kld_bin_theta);
+    if (bins.insert(key).second && bins.size() > 1)
+      needed = kld_sample_bound(static_cast<int>(bins.size()), c.kld_epsilon, c.kld_z);
   }
   std::vector<std::size_t> start(particles.size() + 1, 0);
   for (const auto& d : drawn) ++start[d.first + 1];
@@ -92,8 +98,15 @@ std::vector<Pose2> kld_sample(const std::vector<Pose2>& particles, const std::ve
 }  // namespace
 
 BeamModel MclConfig::beam_model() const {
-  return {.z_hit = z_hit, .z_short = z_short, .z_max = z_max, .z_rand = z_rand, .sigma_hit = sigma_hit,
-          .sigma_hit_per_metre = sigma_hit_per_metre, .lambda_short = lambda_short, .min_range = min_range, .max_range = max_range};
+  return {.z_hit = z_hit,
+          .z_short = z_short,
+          .z_max = z_max,
+          .z_rand = z_rand,
+          .sigma_hit = sigma_hit,
+          .sigma_hit_per_metre = sigma_hit_per_metre,
+          .lambda_short = lambda_short,
+          .min_range = min_range,
+          .max_range = max_range};
 }
 
 MclMapConfig MclConfig::map_config() const {
@@ -118,8 +131,10 @@ void MclConfig::validate() const {
     if (!(a >= 0.0) || !std::isfinite(a)) fail("motion alphas must be >= 0");
   for (double z : {z_hit, z_short, z_max, z_rand})
     if (!(z >= 0.0)) fail("mixture weights z_hit, z_short, z_max, z_rand must be >= 0");
-  if (std::abs(z_hit + z_short + z_max + z_rand - 1.0) > 1e-6) fail("mixture weights z_hit + z_short + z_max + z_rand must sum to 1");
-  if (!(z_rand > 0.0 || z_short > 0.0) || !(z_max > 0.0)) fail("z_rand (or z_short) and z_max must be positive: a beam must never rule a particle out");
+  if (std::abs(z_hit + z_short + z_max + z_rand - 1.0) > 1e-6)
+    fail("mixture weights z_hit + z_short + z_max + z_rand must sum to 1");
+  if (!(z_rand > 0.0 || z_short > 0.0) || !(z_max > 0.0))
+    fail("z_rand (or z_short) and z_max must be positive: a beam must never rule a particle out");
   if (!(sigma_hit > 0.0) || !(sigma_hit_per_metre >= 0.0)) fail("sigma_hit must be positive, sigma_hit_per_metre >= 0");
   if (!(lambda_short > 0.0)) fail("lambda_short must be positive");
   if (!(likelihood_exponent > 0.0 && likelihood_exponent <= 1.0)) fail("likelihood exponent must be in (0, 1]");

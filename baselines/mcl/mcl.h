@@ -26,10 +26,10 @@
 #include <numbers>
 #include <span>
 
-#include "data/sonar_log.h"
-#include "maps/feature_map.h"
 #include "baselines/mcl/map.h"
 #include "baselines/mcl/models.h"
+#include "data/sonar_log.h"
+#include "maps/feature_map.h"
 #include "relocation/solution.h"
 
 namespace echoloc {
@@ -37,8 +37,8 @@ namespace echoloc {
 struct MclConfig {
   static constexpr double kDeg = std::numbers::pi / 180.0;
 
-  int particles = 10000;         // M (with kld: the most)
-  MotionNoise motion;            // Table 5.6's alphas
+  int particles = 10000;  // M (with kld: the most)
+  MotionNoise motion;     // Table 5.6's alphas
   // Beam model (Eq. 6.12); min/max range also bound the table's expected ranges.
   double z_hit = 0.75, z_short = 0.05, z_max = 0.05, z_rand = 0.15;  // must sum to 1
   double sigma_hit = 0.05, sigma_hit_per_metre = 0.01, lambda_short = 0.5;
@@ -54,9 +54,9 @@ struct MclConfig {
   double beta = 30.0 * kDeg;
   double beta_plane = 0.0, beta_corner = 40.0 * kDeg, beta_edge = 15.0 * kDeg, beta_cylinder = 0.0;
   // The expected-range table (baselines/mcl/map.h).
-  double table_cell = 0.1;       // metres
-  int table_heading_bins = 72;   // 5 deg
-  double robot_radius = 0.3;     // metres: particles keep this clear of walls
+  double table_cell = 0.1;          // metres
+  int table_heading_bins = 72;      // 5 deg
+  double robot_radius = 0.3;        // metres: particles keep this clear of walls
   double resample_threshold = 0.5;  // resample when N_eff < threshold * M (1: every frame)
   // KLD-sampling (Table 8.4); off by default.
   bool kld = false;
@@ -78,8 +78,8 @@ struct MclConfig {
 };
 
 struct MclResult {
-  RelocationResult result;          // solutions: the clusters at frame `last`, heaviest first
-  long long particle_updates = 0;   // particles moved and weighted over all frames
+  RelocationResult result;         // solutions: the clusters at frame `last`, heaviest first
+  long long particle_updates = 0;  // particles moved and weighted over all frames
   int resamplings = 0;
 };
 

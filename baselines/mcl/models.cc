@@ -47,7 +47,8 @@ double beam_likelihood(std::optional<double> z, std::optional<double> expected, 
   if (expected && *expected >= m.max_range) expected.reset();
   const double sigma = expected ? m.sigma_hit + m.sigma_hit_per_metre * *expected : 0.0;
   if (!z || *z >= m.max_range) {  // no echo: the max component, and a hit that fell beyond range
-    const double hit_beyond = expected ? 0.5 * std::erfc((m.max_range - *expected) / (sigma * std::numbers::sqrt2)) : 1.0;
+    const double hit_beyond =
+        expected ? 0.5 * std::erfc((m.max_range - *expected) / (sigma * std::numbers::sqrt2)) : 1.0;
     return m.z_max + m.z_hit * hit_beyond;
   }
   double p = m.z_rand / span;
@@ -57,7 +58,8 @@ double beam_likelihood(std::optional<double> z, std::optional<double> expected, 
     p += m.z_short * m.lambda_short * std::exp(-m.lambda_short * near) / (1.0 - std::exp(-m.lambda_short * far));
   if (expected) {
     const double d = (*z - *expected) / sigma;
-    if (std::abs(d) < 10.0) p += m.z_hit * std::exp(-0.5 * d * d) / (sigma * std::sqrt(2.0 * std::numbers::pi));  // else < 1e-22
+    if (std::abs(d) < 10.0)
+      p += m.z_hit * std::exp(-0.5 * d * d) / (sigma * std::sqrt(2.0 * std::numbers::pi));  // else < 1e-22
   }
   return p;
 }

@@ -3,11 +3,11 @@
 // overshoots its deadline (300 ms) on 5000 random walls, 48 sonars, every range equal and a map
 // of parallel walls. Peak memory is per process: run one benchmark at a time for it,
 //   build/bin/echoloc_bench --benchmark_filter=Adversarial_Construct/random_walls
-#include <benchmark/benchmark.h>
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
+#include <sys/resource.h>
+
+#include <benchmark/benchmark.h>
 
 #include "data/rings.h"
 #include "relocation/relocate.h"
@@ -46,8 +46,8 @@ void Adversarial_Construct(benchmark::State& state, const std::string& name) {
 }
 
 // Relocates one scan (`scan`: "random", 24 B21 returns drawn in 0.5..8 m; "simulated", a B21
-// scan at a random pose; "equal", 48 returns of `range`) against `name`'s map: the largest overshoot of the deadline per call,
-// and the share of calls cut short.
+// scan at a random pose; "equal", 48 returns of `range`) against `name`'s map: the largest overshoot of the deadline
+// per call, and the share of calls cut short.
 void Adversarial_Deadline(benchmark::State& state, const std::string& name, const std::string& scan, double range) {
   const FeatureMap map = adversarial_map(name);
   const Relocator relocator(make_scene(map), bounded());
@@ -70,16 +70,27 @@ void Adversarial_Deadline(benchmark::State& state, const std::string& name, cons
   state.counters["peak_rss_mb"] = max_rss_mb();
 }
 
-BENCHMARK_CAPTURE(Adversarial_Construct, random_walls, std::string("random_walls"))->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(Adversarial_Construct, parallel_walls, std::string("parallel_walls"))->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(Adversarial_Deadline, random_walls_b21_random, std::string("random_walls"), std::string("random"), 0.0)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(Adversarial_Construct, random_walls, std::string("random_walls"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(Adversarial_Construct, parallel_walls, std::string("parallel_walls"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(Adversarial_Deadline, random_walls_b21_random, std::string("random_walls"), std::string("random"),
+                  0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 BENCHMARK_CAPTURE(Adversarial_Deadline, random_walls_48_equal, std::string("random_walls"), std::string("equal"), 2.0)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK_CAPTURE(Adversarial_Deadline, parallel_walls_b21_simulated, std::string("parallel_walls"), std::string("simulated"), 0.0)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK_CAPTURE(Adversarial_Deadline, parallel_walls_48_equal, std::string("parallel_walls"), std::string("equal"), 1.0)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(Adversarial_Deadline, parallel_walls_b21_simulated, std::string("parallel_walls"),
+                  std::string("simulated"), 0.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(Adversarial_Deadline, parallel_walls_48_equal, std::string("parallel_walls"), std::string("equal"),
+                  1.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 }  // namespace
 }  // namespace echoloc

@@ -37,8 +37,10 @@ const Drive& shipped_drive(const std::string& env) {
   auto it = cache.find(env);
   if (it == cache.end()) {
     const std::string root = ECHOLOC_SOURCE_DIR;
-    it = cache.emplace(env, Drive{read_map(root + "/maps/environments/" + env + ".json"),
-                                  read_log(root + "/data/datasets/" + env + "-drive.json")}).first;
+    it = cache
+             .emplace(env, Drive{read_map(root + "/maps/environments/" + env + ".json"),
+                                 read_log(root + "/data/datasets/" + env + "-drive.json")})
+             .first;
   }
   return it->second;
 }

@@ -2,16 +2,16 @@
 // What the benchmarks share: simulated scans at seeded free poses, per-iteration timings
 // reported as median and p95 counters, and heap accounting for memory counters (the benchmark
 // binary replaces the global operator new and delete, heap.cc, and counts live heap bytes).
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstddef>
+#include <ctime>
 #include <functional>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "data/observations.h"
 #include "data/simulator.h"
@@ -48,7 +48,9 @@ class Timings {
 };
 
 // CPU milliseconds of the process since `start`.
-inline double cpu_ms_since(const Timings::Start& start) { return 1000.0 * double(std::clock() - start.cpu) / CLOCKS_PER_SEC; }
+inline double cpu_ms_since(const Timings::Start& start) {
+  return 1000.0 * double(std::clock() - start.cpu) / CLOCKS_PER_SEC;
+}
 
 // Live heap bytes, and the most seen since the last reset_heap_peak().
 std::size_t heap_bytes();

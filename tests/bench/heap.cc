@@ -1,10 +1,9 @@
 // Heap accounting for the benchmarks (bench_support.h): the global operator new and delete of
 // this binary count the usable size of every block, so a benchmark can report the memory an
 // index takes (live bytes after building it) and the peak a relocation needs.
-#include <malloc.h>
-
 #include <atomic>
 #include <cstdlib>
+#include <malloc.h>
 #include <new>
 
 #include "bench_support.h"

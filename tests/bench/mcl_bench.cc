@@ -4,12 +4,12 @@
 // items_per_second is particle updates (one motion sample and one 24-sonar weighting) per second.
 //
 //   build/bin/echoloc_bench --benchmark_filter=Mcl
-#include <benchmark/benchmark.h>
-
 #include <map>
 
-#include "bench_support.h"
+#include <benchmark/benchmark.h>
+
 #include "baselines/mcl/mcl.h"
+#include "bench_support.h"
 
 namespace echoloc {
 namespace {
@@ -51,10 +51,24 @@ void BM_MclWindow(benchmark::State& state, const std::string& env) {
 
 BENCHMARK_CAPTURE(BM_MclTable, museum, std::string("museum"))->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_MclTable, building1, std::string("building1"))->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_MclTable, infinite_corridor, std::string("infinite_corridor"))->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_MclWindow, museum, std::string("museum"))->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_MclWindow, building1, std::string("building1"))->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_MclWindow, infinite_corridor, std::string("infinite_corridor"))->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_MclTable, infinite_corridor, std::string("infinite_corridor"))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_MclWindow, museum, std::string("museum"))
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_MclWindow, building1, std::string("building1"))
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_MclWindow, infinite_corridor, std::string("infinite_corridor"))
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace echoloc

@@ -8,9 +8,9 @@
 // keeps), peak_MiB (the most heap a relocation needed above what was live before it).
 //
 //   build/bin/echoloc_bench --benchmark_filter=SingleScan
-#include <benchmark/benchmark.h>
-
 #include <random>
+
+#include <benchmark/benchmark.h>
 
 #include "bench_support.h"
 #include "data/rings.h"
@@ -62,7 +62,9 @@ BENCHMARK_CAPTURE(environment_scans, museum, std::string("museum"))->Unit(benchm
 BENCHMARK_CAPTURE(environment_scans, building1, std::string("building1"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(environment_scans, building5, std::string("building5"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_CAPTURE(environment_scans, lobby7, std::string("lobby7"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK_CAPTURE(environment_scans, infinite_corridor, std::string("infinite_corridor"))->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(environment_scans, infinite_corridor, std::string("infinite_corridor"))
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 
 }  // namespace
 }  // namespace echoloc

@@ -6,9 +6,9 @@
 // scripts/bench.sh turns the JSON output into docs/scaling.svg (cost against features, log-log).
 //
 //   build/bin/echoloc_bench --benchmark_filter=Scaling
-#include <benchmark/benchmark.h>
-
 #include <random>
+
+#include <benchmark/benchmark.h>
 
 #include "bench_support.h"
 #include "data/rings.h"
@@ -27,7 +27,8 @@ void relocate(benchmark::State& state, const testing::TestScene& scene, const st
   state.counters["build_cpu_ms"] = bench::cpu_ms_since(built);
   state.counters["index_MiB"] = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;
   std::mt19937_64 rng(99);
-  const auto scans = bench::simulate_scans(s, ring, [&](std::mt19937_64& r) { return testing::random_pose(scene, r); }, 12, rng);
+  const auto scans = bench::simulate_scans(
+      s, ring, [&](std::mt19937_64& r) { return testing::random_pose(scene, r); }, 12, rng);
   bench::time_each(state, scans, [&](const auto& obs) { return relocator.relocate(obs); });
   state.counters["features"] = static_cast<double>(scene.map.features.size());
   state.counters["sonars"] = static_cast<double>(ring.size());
@@ -52,14 +53,40 @@ void BM_Scaling_ReturnsGallery(benchmark::State& state) {
   relocate(state, testing::gallery(), uniform_ring(static_cast<int>(state.range(0)), 0.26));
 }
 
-BENCHMARK(BM_Scaling_Corridor)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)->Arg(5000)
-    ->Unit(benchmark::kMillisecond)->Iterations(12);
-BENCHMARK(BM_Scaling_RoomGrid)->DenseRange(2, 4)->Arg(6)->Arg(9)->Arg(12)->Arg(15)
-    ->Unit(benchmark::kMillisecond)->Iterations(12);
-BENCHMARK(BM_Scaling_ReturnsCorridor60m)->Arg(8)->Arg(16)->Arg(24)->Arg(32)->Arg(48)
-    ->Unit(benchmark::kMillisecond)->Iterations(12);
-BENCHMARK(BM_Scaling_ReturnsGallery)->Arg(8)->Arg(16)->Arg(24)->Arg(32)->Arg(48)
-    ->Unit(benchmark::kMillisecond)->Iterations(12);
+BENCHMARK(BM_Scaling_Corridor)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Arg(5000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(12);
+BENCHMARK(BM_Scaling_RoomGrid)
+    ->DenseRange(2, 4)
+    ->Arg(6)
+    ->Arg(9)
+    ->Arg(12)
+    ->Arg(15)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(12);
+BENCHMARK(BM_Scaling_ReturnsCorridor60m)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(32)
+    ->Arg(48)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(12);
+BENCHMARK(BM_Scaling_ReturnsGallery)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(32)
+    ->Arg(48)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(12);
 
 }  // namespace
 }  // namespace echoloc

@@ -8,11 +8,11 @@
 // observations per segment), peak_MiB.
 //
 //   build/bin/echoloc_bench --benchmark_filter=Segment
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
 #include <map>
 #include <random>
+
+#include <benchmark/benchmark.h>
 
 #include "bench_support.h"
 #include "data/observations.h"

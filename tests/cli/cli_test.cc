@@ -2,17 +2,6 @@
 // every malformed input of tests/data/bad/ (read from its README table, so new fixtures are
 // covered automatically), bad options and usage, --help, and good runs. The binary runs as a
 // subprocess (posix_spawn, no shell) with stdout and stderr captured to files and a timeout.
-#include <fcntl.h>
-#include <gtest/gtest.h>
-
-#include "maps/feature_map.h"
-#include "support/bad_inputs.h"
-#include <signal.h>
-#include <spawn.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -21,16 +10,27 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
+#include <signal.h>
+#include <spawn.h>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "maps/feature_map.h"
+#include "support/bad_inputs.h"
 
 extern char** environ;
 
@@ -111,10 +111,12 @@ struct Outcome {
 std::ostream& operator<<(std::ostream& os, const Outcome& r) {
   os << "command: " << r.command << "\n";
   if (r.timed_out) os << "TIMED OUT\n";
-  if (r.exited) os << "exit status " << r.code << "\n";
-  else os << "killed by signal " << r.signal << "\n";
-  return os << "stdout (" << r.out.size() << " bytes): " << r.out.substr(0, 2000) << "\nstderr ("
-            << r.err.size() << " bytes): " << r.err.substr(0, 2000) << "\n";
+  if (r.exited)
+    os << "exit status " << r.code << "\n";
+  else
+    os << "killed by signal " << r.signal << "\n";
+  return os << "stdout (" << r.out.size() << " bytes): " << r.out.substr(0, 2000) << "\nstderr (" << r.err.size()
+            << " bytes): " << r.err.substr(0, 2000) << "\n";
 }
 
 // Runs `echoloc args...` with stdin from /dev/null; stdout goes to `stdout_path` if given
@@ -221,18 +223,19 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
   ASSERT_TRUE(is_map || is_result || f.file.rfind("log-", 0) == 0) << f.file;
-  const Outcome r = run_echoloc(
-      is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
-                                           (scratch() / "bad result.svg").string()}
-                : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
-                                           is_map ? kGoodLog : path, "--frame", "0"});
+  const Outcome r =
+      run_echoloc(is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
+                                                       (scratch() / "bad result.svg").string()}
+                            : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
+                                                       is_map ? kGoodLog : path, "--frame", "0"});
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
   const std::string prefix = path + ": " + (f.where == "-" ? "" : f.where + ": ");
   const std::size_t at = r.err.find(prefix);
   ASSERT_NE(at, std::string::npos) << "expected '" << prefix << "'\n" << r;
   EXPECT_NE(r.err.find(f.problem, at + prefix.size()), std::string::npos)
-      << "expected '" << f.problem << "' after the path\n" << r;
+      << "expected '" << f.problem << "' after the path\n"
+      << r;
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, CliBadFixture, ::testing::ValuesIn(bad_fixtures()),
@@ -309,11 +312,14 @@ std::vector<UsageCase> usage_cases() {
       {"ScanGeneratorsAbsurd", relocate_args({"--frames", "0:2", "--scan-generators", "100000"}), "scan_generators"},
       {"ConvergeRoundsNegative", relocate_args({"--frames", "0:2", "--converge-rounds", "-1"}), "converge_rounds"},
       {"ConvergeRoundsAbsurd", relocate_args({"--frames", "0:2", "--converge-rounds", "1000"}), "converge_rounds"},
-      {"SearchMarginNegative", relocate_args({"--frames", "0:2", "--search-margin-sigmas", "-1"}), "search_margin_sigmas"},
+      {"SearchMarginNegative", relocate_args({"--frames", "0:2", "--search-margin-sigmas", "-1"}),
+       "search_margin_sigmas"},
       {"SearchBelowNaN", relocate_args({"--frames", "0:2", "--search-below", "nan"}), "search_below"},
       {"LocalMapNoFrames", {"local-map", "--log", kGoodLog, "--out", "@TMP@/l.json"}, "--frames"},
       {"LocalMapFramesOutOfRange", {"local-map", "--log", kGoodLog, "--frames", "0:99", "--out", "@TMP@/l.json"}, "99"},
-      {"LocalMapBadSupport", {"local-map", "--log", kGoodLog, "--frames", "0:2", "--min-support", "2", "--out", "@TMP@/l.json"}, "min_support"},
+      {"LocalMapBadSupport",
+       {"local-map", "--log", kGoodLog, "--frames", "0:2", "--min-support", "2", "--out", "@TMP@/l.json"},
+       "min_support"},
       {"FramesTrailingGarbage", relocate_args({"--frames", "0:2x"}), "0:2x"},
       {"RangeToleranceNegative", relocate_args({"--frame", "0", "--range-tolerance", "-1"}), "range_tolerance"},
       {"BetaTooLarge", relocate_args({"--frame", "0", "--beta-deg", "400"}), "beta"},
@@ -350,18 +356,27 @@ std::vector<UsageCase> usage_cases() {
       {"BatchWindowLargerThanLog", batch_args({"--window", "4"}), "--window"},
       {"BatchMissingLog", {"batch", "--map", kGoodMap}, "--log"},
       {"BatchLossUnknown", batch_args({"--loss", "bogus"}), "bogus"},
-      {"BatchOutInMissingDirectory", batch_args({"--out", "@TMP@/no such dir/out.jsonl"}), "@TMP@/no such dir/out.jsonl"},
-      {"AlignEmptyFeaturesGlobal", {"align", "--map", empty_map, "--local", kGoodMap}, empty_map + ": \"features\" is empty"},
-      {"AlignEmptyFeaturesLocal", {"align", "--map", kGoodMap, "--local", empty_map}, empty_map + ": \"features\" is empty"},
+      {"BatchOutInMissingDirectory", batch_args({"--out", "@TMP@/no such dir/out.jsonl"}),
+       "@TMP@/no such dir/out.jsonl"},
+      {"AlignEmptyFeaturesGlobal",
+       {"align", "--map", empty_map, "--local", kGoodMap},
+       empty_map + ": \"features\" is empty"},
+      {"AlignEmptyFeaturesLocal",
+       {"align", "--map", kGoodMap, "--local", empty_map},
+       empty_map + ": \"features\" is empty"},
       {"AlignMissingLocal", {"align", "--map", kGoodMap}, "--local"},
       {"AlignMinMatchesOne", {"align", "--map", kGoodMap, "--local", kGoodMap, "--min-matches", "1"}, "min_matches"},
-      {"AlignNegativeTolerance", {"align", "--map", kGoodMap, "--local", kGoodMap, "--position-tolerance", "-1"}, "position_tolerance"},
+      {"AlignNegativeTolerance",
+       {"align", "--map", kGoodMap, "--local", kGoodMap, "--position-tolerance", "-1"},
+       "position_tolerance"},
       {"AlignUnknownOption", {"align", "--map", kGoodMap, "--local", kGoodMap, "--frame", "0"}, "--frame"},
       {"MapNoSubcommand", {"map"}, "subcommand"},
       {"MapUnknownSubcommand", {"map", "frobnicate"}, "frobnicate"},
       {"MapDeriveWithoutOut", {"map", "derive", "--map", kGoodMap}, "--out"},
       {"MapDeriveWithoutMap", {"map", "derive", "--out", "@TMP@/derived.json"}, "--map"},
-      {"MapDeriveOutInMissingDirectory", {"map", "derive", "--map", kGoodMap, "--out", "@TMP@/no such dir/m.json"}, "@TMP@/no such dir/m.json"},
+      {"MapDeriveOutInMissingDirectory",
+       {"map", "derive", "--map", kGoodMap, "--out", "@TMP@/no such dir/m.json"},
+       "@TMP@/no such dir/m.json"},
   };
 }
 
@@ -421,7 +436,9 @@ TEST(CliHelp, Relocate) {
   expect_help({"relocate", "-h"}, "echoloc relocate", {"--frames"});
 }
 
-TEST(CliHelp, Batch) { expect_help({"batch", "--help"}, "echoloc batch", {"--map", "--log", "--window", "--stride", "--out"}); }
+TEST(CliHelp, Batch) {
+  expect_help({"batch", "--help"}, "echoloc batch", {"--map", "--log", "--window", "--stride", "--out"});
+}
 
 TEST(CliHelp, Align) { expect_help({"align", "--help"}, "echoloc align", {"--map", "--local", "--min-matches"}); }
 

@@ -3,15 +3,15 @@
 // JSON nested a million levels deep, more features than a map may have. Each must fail with one
 // line on stderr naming the file and the problem, exit status 1, and bounded peak memory (the
 // child's max RSS): a reader must refuse such input, not load it.
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "support/subprocess.h"
 

@@ -1,12 +1,12 @@
 // `echoloc evaluate --method mcl|both` (cli/mcl_evaluate.cc): the Monte Carlo localization
 // baseline scored like the search, its JSON keys, the side-by-side report, bad options.
-#include <gtest/gtest.h>
-
 #include <algorithm>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "support/in_process.h"
 
@@ -17,8 +17,15 @@ using testing::CliRun;
 CliRun run(std::vector<std::string> args) { return testing::run_in_process(std::move(args)); }
 
 const std::string kRoot = ECHOLOC_SOURCE_DIR;
-const std::vector<std::string> kMuseum{"evaluate", "--map", kRoot + "/maps/environments/museum.json", "--log",
-                                       kRoot + "/data/datasets/museum-drive.json", "--window", "10", "--stride", "40"};
+const std::vector<std::string> kMuseum{"evaluate",
+                                       "--map",
+                                       kRoot + "/maps/environments/museum.json",
+                                       "--log",
+                                       kRoot + "/data/datasets/museum-drive.json",
+                                       "--window",
+                                       "10",
+                                       "--stride",
+                                       "40"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& more) {
   a.insert(a.end(), more.begin(), more.end());
@@ -37,8 +44,10 @@ TEST(EvaluateMcl, ScoresTheFilterWithItsKeysAndIsReproducible) {
   EXPECT_GT(j["table_bytes"].get<double>(), 0.0);
   EXPECT_EQ(j["per_segment"].size(), 4u);
   // Seeded: the same solutions again.
-  const nlohmann::json again = nlohmann::json::parse(run(with(kMuseum, {"--method", "mcl", "--particles", "2000", "--json"})).out);
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(j["per_segment"][k]["position_error"], again["per_segment"][k]["position_error"]);
+  const nlohmann::json again =
+      nlohmann::json::parse(run(with(kMuseum, {"--method", "mcl", "--particles", "2000", "--json"})).out);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(j["per_segment"][k]["position_error"], again["per_segment"][k]["position_error"]);
 }
 
 TEST(EvaluateMcl, BothPrintsTheSearchTheFilterAndTheirRatio) {
@@ -53,7 +62,8 @@ TEST(EvaluateMcl, BothPrintsTheSearchTheFilterAndTheirRatio) {
   // Per-map precomputation of both, beside their CPU time rather than in it.
   EXPECT_GT(j["search"]["index_build_ms"].get<double>(), 0.0);
   EXPECT_GT(j["mcl"]["table_build_ms"].get<double>(), 0.0);
-  EXPECT_NEAR(j["cpu_ratio"].get<double>(), j["mcl"]["total_cpu_ms"].get<double>() / j["search"]["total_cpu_ms"].get<double>(), 1e-9);
+  EXPECT_NEAR(j["cpu_ratio"].get<double>(),
+              j["mcl"]["total_cpu_ms"].get<double>() / j["search"]["total_cpu_ms"].get<double>(), 1e-9);
   const CliRun table = run(with(kMuseum, {"--method", "both", "--particles", "1000"}));
   ASSERT_EQ(table.code, 0) << table.err;
   EXPECT_NE(table.out.find("search (Algorithm 1)"), std::string::npos) << table.out;

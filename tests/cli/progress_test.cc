@@ -1,12 +1,13 @@
 // The progress bar of long runs (cli/progress.h): what a line says, drawn only on a
 // terminal, silent with --quiet or off a terminal, one line per segment with --verbose.
-#include <gtest/gtest.h>
+#include "cli/progress.h"
 
 #include <sstream>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "cli/command.h"
-#include "cli/progress.h"
 
 namespace echoloc {
 namespace {
@@ -42,7 +43,7 @@ TEST(Progress, BarOnlyOnATerminal) {
   EXPECT_EQ(s.front(), '\r');
   EXPECT_EQ(s.back(), '\n');
   EXPECT_NE(s.find("3/3 segments"), std::string::npos) << s;  // the final bar
-  EXPECT_EQ(s.find("segment\n"), std::string::npos);           // no per-segment lines
+  EXPECT_EQ(s.find("segment\n"), std::string::npos);          // no per-segment lines
 }
 
 TEST(Progress, VerbosePrintsALinePerSegment) {

@@ -2,17 +2,17 @@
 // tests/data/carmen/ (cuts of the real Radish logs): they write a valid map and a valid log and
 // print their figures as one JSON line; bad input and bad usage fail with one line on stderr
 // and the documented exit status (1 input, 2 usage).
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
-#include <string>
-#include <vector>
 
 #include "data/sonar_log.h"
 #include "maps/feature_map.h"
@@ -49,17 +49,16 @@ void expect_failure(const ProcessOutcome& r, int code, const std::string& mentio
 
 TEST(MapExtractCli, BuildsAMapFromACarmenLog) {
   const std::string map = scratch("csail map.json").string(), svg = scratch("csail.svg").string();
-  const ProcessOutcome r =
-      run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", map, "--svg", svg, "--min-scans", "2",
-           "--name", "csail <sample> & \"co\""});
+  const ProcessOutcome r = run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", map, "--svg", svg,
+                                "--min-scans", "2", "--name", "csail <sample> & \"co\""});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_EQ(r.err, "") << r;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["scans"], 12);
   EXPECT_GT(j["points"].get<int>(), 3000);
   EXPECT_GT(j["planes"].get<int>(), 5);
-  EXPECT_EQ(j["features"].get<int>(), j["planes"].get<int>() + j["corners"].get<int>() + j["edges"].get<int>() +
-                                          j["cylinders"].get<int>());
+  EXPECT_EQ(j["features"].get<int>(),
+            j["planes"].get<int>() + j["corners"].get<int>() + j["edges"].get<int>() + j["cylinders"].get<int>());
   EXPECT_GT(j["explained"].get<double>(), 0.3);
   EXPECT_LE(j["explained"].get<double>(), 1.0);
   const FeatureMap m = read_map(map);
@@ -91,8 +90,8 @@ TEST(MapExtractCli, UsesEveryNthScanAndTheGivenName) {
 
 TEST(MapExtractCli, BuildsAMapFromASonarLogWithTruth) {
   const std::string map = scratch("from log.json").string();
-  const ProcessOutcome r = run({"map", "extract", "--log", std::string(ECHOLOC_SOURCE_DIR) + "/data/datasets/building1-drive.json",
-                                "--out", map});
+  const ProcessOutcome r = run({"map", "extract", "--log",
+                                std::string(ECHOLOC_SOURCE_DIR) + "/data/datasets/building1-drive.json", "--out", map});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_GT(nlohmann::json::parse(r.out)["planes"].get<int>(), 5);
   EXPECT_NO_THROW(read_map(map));
@@ -101,11 +100,14 @@ TEST(MapExtractCli, BuildsAMapFromASonarLogWithTruth) {
 TEST(MapExtractCli, BadInputAndUsage) {
   const std::string out = scratch("never.json").string();
   expect_failure(run({"map", "extract", "--out", out}), 2, "--carmen");
-  expect_failure(run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--log", "x", "--out", out}), 2, "exactly one");
+  expect_failure(run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--log", "x", "--out", out}), 2,
+                 "exactly one");
   expect_failure(run({"map", "extract", "--carmen", kSamples + "csail-sample.log"}), 2, "--out");
-  expect_failure(run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", out, "--every", "0"}), 2, "--every");
-  expect_failure(run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", out, "--merge-distance", "0"}), 2,
-                 "merge_distance");
+  expect_failure(run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", out, "--every", "0"}), 2,
+                 "--every");
+  expect_failure(
+      run({"map", "extract", "--carmen", kSamples + "csail-sample.log", "--out", out, "--merge-distance", "0"}), 2,
+      "merge_distance");
   expect_failure(run({"map", "extract", "--carmen", scratch("missing.log").string(), "--out", out}), 1, "missing.log");
   const std::string bad = scratch("bad.log").string();
   std::ofstream(bad) << "ODOM 0 0 0 0 0 0 0 h 0\nFLASER 3 1.0 2.0 x 0 0 0 0 0 0 0 h 0\n";
@@ -115,7 +117,8 @@ TEST(MapExtractCli, BadInputAndUsage) {
 
 TEST(ImportCarmenCli, WritesAPseudoSonarLog) {
   const std::string log = scratch("intel log.json").string();
-  const ProcessOutcome r = run({"import", "carmen", "--in", kSamples + "intel-sample.log.gz", "--out", log, "--seed", "3"});
+  const ProcessOutcome r =
+      run({"import", "carmen", "--in", kSamples + "intel-sample.log.gz", "--out", log, "--seed", "3"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_EQ(r.err, "") << r;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -138,7 +141,9 @@ TEST(ImportCarmenCli, WritesAPseudoSonarLog) {
 TEST(ImportCarmenCli, OptionsChangeTheRingAndTheOdometry) {
   const std::string a = scratch("a.json").string(), b = scratch("b.json").string();
   ASSERT_EQ(run({"import", "carmen", "--in", kSamples + "csail-sample.log", "--out", a, "--ring", "pioneer",
-                 "--odometry", "perfect"}).code, 0);
+                 "--odometry", "perfect"})
+                .code,
+            0);
   const SonarLog l = read_log(a);
   EXPECT_EQ(l.sensors.size(), 6u);  // the pioneer's +-10, +-30, +-50 degree sonars
   const Pose2 d_odom = l.frames[0].odom.inverse().compose(l.frames[5].odom);
@@ -154,19 +159,23 @@ TEST(ImportCarmenCli, BadInputAndUsage) {
   expect_failure(run({"import"}), 2, "carmen");
   expect_failure(run({"import", "rosbag", "--in", "x"}), 2, "rosbag");
   expect_failure(run({"import", "carmen", "--out", out}), 2, "--in");
-  expect_failure(run({"import", "carmen", "--in", kSamples + "csail-sample.log", "--out", out, "--ring", "r2d2"}), 2, "r2d2");
-  expect_failure(run({"import", "carmen", "--in", kSamples + "csail-sample.log", "--out", out, "--plane-beta-deg", "0"}), 2,
-                 "cone");
+  expect_failure(run({"import", "carmen", "--in", kSamples + "csail-sample.log", "--out", out, "--ring", "r2d2"}), 2,
+                 "r2d2");
+  expect_failure(
+      run({"import", "carmen", "--in", kSamples + "csail-sample.log", "--out", out, "--plane-beta-deg", "0"}), 2,
+      "cone");
   expect_failure(run({"import", "carmen", "--in", kSamples + "csail-sample.log", "--out", out, "--offset", "99"}), 2,
                  "--offset");
-  expect_failure(run({"import", "carmen", "--in", scratch("nowhere.log.gz").string(), "--out", out}), 1, "nowhere.log.gz");
+  expect_failure(run({"import", "carmen", "--in", scratch("nowhere.log.gz").string(), "--out", out}), 1,
+                 "nowhere.log.gz");
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(RealDataCli, HelpListsTheOptions) {
   const ProcessOutcome e = run({"map", "extract", "--help"});
   ASSERT_EQ(e.code, 0) << e;
-  for (const char* o : {"--carmen", "--log", "--out", "--svg", "--every", "--max-range", "--min-scans", "--fit-distance"})
+  for (const char* o :
+       {"--carmen", "--log", "--out", "--svg", "--every", "--max-range", "--min-scans", "--fit-distance"})
     EXPECT_NE(e.out.find(o), std::string::npos) << o;
   const ProcessOutcome i = run({"import", "carmen", "--help"});
   ASSERT_EQ(i.code, 0) << i;

@@ -1,9 +1,5 @@
 #include "data/carmen.h"
 
-#include <gtest/gtest.h>
-
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -11,7 +7,10 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 #include "support/bad_inputs.h"
@@ -32,8 +31,7 @@ CarmenLog parse_text(const std::string& text, const CarmenLimits& limits = {}) {
 void expect_parse_error(const std::string& text, const std::string& where, const std::string& problem,
                         const CarmenLimits& limits = {}) {
   SCOPED_TRACE(text.substr(0, 300));
-  testing::expect_message(input_error([&] { parse_text(text, limits); }), "inline.log", where, problem,
-                          {"line "});
+  testing::expect_message(input_error([&] { parse_text(text, limits); }), "inline.log", where, problem, {"line "});
 }
 
 // A FLASER line of n beams, range r, pose (x, y, th), timestamps ipc / logger.
@@ -41,8 +39,7 @@ std::string flaser(int n, double r = 1.5, double x = 1, double y = 2, double th 
   std::ostringstream s;
   s << "FLASER " << n;
   for (int i = 0; i < n; ++i) s << ' ' << r;
-  s << ' ' << x << ' ' << y << ' ' << th << ' ' << x << ' ' << y << ' ' << th << ' ' << ts << " host " << ts
-    << '\n';
+  s << ' ' << x << ' ' << y << ' ' << th << ' ' << x << ' ' << y << ' ' << th << ' ' << ts << " host " << ts << '\n';
   return s.str();
 }
 
@@ -53,8 +50,7 @@ std::string odom(double x, double ts) {
 }
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("carmen_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
+  return (std::filesystem::temp_directory_path() / ("carmen_test_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 void expect_same(const CarmenLog& a, const CarmenLog& b) {
@@ -156,14 +152,15 @@ TEST(Carmen, ParseFromStreamMatchesFile) {
 }
 
 TEST(Carmen, CommentsParamsAndUnknownMessagesAreSkipped) {
-  const std::string text = "# a comment\n"
-                           "PARAM robot_front_laser_max 30 0 host 0\n"
-                           "SYNC 1 2 host 3\n"
-                           "NMEA $GPGGA,1,2 host 3\n"
-                           "RAWLASER1 0 -1.57 3.14 0.0175 80 0.01 0 2 1 1 0 1 host 1\n"
-                           "WHATEVER 1 2 3\n"
-                           "\n" +
-                           odom(0.5, 1.0) + flaser(4, 2.0) + "RLASER 1 2 3\n";
+  const std::string text =
+      "# a comment\n"
+      "PARAM robot_front_laser_max 30 0 host 0\n"
+      "SYNC 1 2 host 3\n"
+      "NMEA $GPGGA,1,2 host 3\n"
+      "RAWLASER1 0 -1.57 3.14 0.0175 80 0.01 0 2 1 1 0 1 host 1\n"
+      "WHATEVER 1 2 3\n"
+      "\n" +
+      odom(0.5, 1.0) + flaser(4, 2.0) + "RLASER 1 2 3\n";
   const CarmenLog log = parse_text(text);
   ASSERT_EQ(log.scans.size(), 1u);
   EXPECT_EQ(log.odometry.size(), 1u);
@@ -204,7 +201,7 @@ TEST(Carmen, TimeIsNonDecreasingAndBrokenStampsFallBack) {
   EXPECT_EQ(log.odometry[2].t, 6.0);  // streams are clamped separately: the scan's 7 is ignored
   EXPECT_EQ(log.odometry[3].t, 9.0);  // logger NaN: ipc timestamp
   ASSERT_EQ(log.scans.size(), 3u);
-  EXPECT_EQ(log.scans[1].t, 7.0);     // backwards: clamped
+  EXPECT_EQ(log.scans[1].t, 7.0);  // backwards: clamped
   EXPECT_EQ(log.scans[2].t, 8.0);
 }
 

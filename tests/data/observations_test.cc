@@ -1,10 +1,10 @@
 #include "data/observations.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 
@@ -27,8 +27,8 @@ SonarLog three_frame_log() {
   return log;
 }
 
-void expect_observation(const Observation& o, int frame, int sensor, double x, double y, double theta,
-                        double range, double travelled) {
+void expect_observation(const Observation& o, int frame, int sensor, double x, double y, double theta, double range,
+                        double travelled) {
   SCOPED_TRACE("frame " + std::to_string(frame) + " sensor " + std::to_string(sensor));
   EXPECT_EQ(o.frame, frame);
   EXPECT_EQ(o.sensor_index, sensor);
@@ -80,8 +80,8 @@ TEST(Observations, DependOnlyOnOdometryDifferences) {
   const auto b = observations(moved, 0, 2);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
-    expect_observation(b[i], a[i].frame, a[i].sensor_index, a[i].sensor.x, a[i].sensor.y, a[i].sensor.theta,
-                       a[i].range, a[i].travelled);
+    expect_observation(b[i], a[i].frame, a[i].sensor_index, a[i].sensor.x, a[i].sensor.y, a[i].sensor.theta, a[i].range,
+                       a[i].travelled);
   }
 }
 
@@ -89,9 +89,9 @@ TEST(Observations, TravelledIsThePathLengthNotTheDisplacement) {
   SonarLog log;
   log.sensors = {{0.0, 0.0, 0.0}};
   log.frames = {{0.0, {0.0, 0.0, 0.0}, {1.0}, std::nullopt},
-                {1.0, {3.0, 4.0, 1.0}, {1.0}, std::nullopt},    // 5 m
-                {2.0, {3.0, 4.0, -2.0}, {1.0}, std::nullopt},   // turning on the spot: 0 m
-                {3.0, {0.0, 0.0, 0.0}, {1.0}, std::nullopt}};   // 5 m back
+                {1.0, {3.0, 4.0, 1.0}, {1.0}, std::nullopt},   // 5 m
+                {2.0, {3.0, 4.0, -2.0}, {1.0}, std::nullopt},  // turning on the spot: 0 m
+                {3.0, {0.0, 0.0, 0.0}, {1.0}, std::nullopt}};  // 5 m back
   const auto obs = observations(log, 0, 3);
   ASSERT_EQ(obs.size(), 4u);
   EXPECT_NEAR(obs[0].travelled, 10.0, kTol);
@@ -110,8 +110,8 @@ TEST(Observations, RejectsFramesOutOfRange) {
       observations(log, first, last);
       ADD_FAILURE() << first << ":" << last << " accepted";
     } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), "frames " + std::to_string(first) + ":" + std::to_string(last) +
-                                           " out of range: log has 3 frames");
+      EXPECT_EQ(std::string(e.what()),
+                "frames " + std::to_string(first) + ":" + std::to_string(last) + " out of range: log has 3 frames");
     }
   }
   EXPECT_THROW(observations(SonarLog{}, 0, 0), InputError);

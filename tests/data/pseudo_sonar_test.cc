@@ -4,10 +4,10 @@
 // are kept; logs carry truth and odometry.
 #include "data/pseudo_sonar.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "data/laser_points.h"
 #include "data/rings.h"
@@ -185,8 +185,10 @@ TEST(PseudoSonarLog, SelectsScansAndIsReproducible) {
   const SonarLog odd = pseudo_sonar_log(carmen, ring_b21(), c, odo, 1, 2, 1);
   ASSERT_EQ(odd.frames.size(), 2u);
   EXPECT_EQ(odd.frames[0].truth->x, carmen.scans[1].pose.x);
-  EXPECT_EQ(to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 3)), to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 3)));
-  EXPECT_NE(to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 3)), to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 4)));
+  EXPECT_EQ(to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 3)),
+            to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 3)));
+  EXPECT_NE(to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 3)),
+            to_json(pseudo_sonar_log(carmen, ring_b21(), c, odo, 4)));
   PseudoSonarCounts counts;
   const SonarLog log = pseudo_sonar_log(carmen, ring_b21(), c, odo, 3, 1, 0, &counts);
   std::size_t total = 0;

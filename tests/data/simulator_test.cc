@@ -1,12 +1,12 @@
 #include "data/simulator.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "data/rings.h"
 #include "geometry/errors.h"
@@ -81,7 +81,7 @@ TEST(Simulator, RangeLimitsAndNothingToHear) {
   const Simulator sim(wall_scene(), c);
   EXPECT_FALSE(one(sim, {0.5, 0.0, 0.0}).range);  // 2.5 m > max_range
   EXPECT_TRUE(one(sim, {1.5, 0.0, 0.0}).range);
-  EXPECT_FALSE(one(sim, {2.9, 0.0, 0.0}).range);  // 0.1 m < min_range 0.15
+  EXPECT_FALSE(one(sim, {2.9, 0.0, 0.0}).range);               // 0.1 m < min_range 0.15
   EXPECT_FALSE(one(sim, {1.5, 0.0, std::numbers::pi}).range);  // looking away: nothing reflects back
 }
 
@@ -110,8 +110,8 @@ TEST(Simulator, CornerOutsideItsWedgeGivesNone) {
   ASSERT_TRUE(inside.range);
   EXPECT_EQ(inside.target, 2);
   EXPECT_NEAR(*inside.range, std::sqrt(2.0), 1e-12);
-  EXPECT_FALSE(one(sim, {-1, -1, 45 * kDeg}).range);   // behind the corner
-  EXPECT_FALSE(one(sim, {-1, 0.5, 0 * kDeg}).range);   // behind a wall, facing it
+  EXPECT_FALSE(one(sim, {-1, -1, 45 * kDeg}).range);  // behind the corner
+  EXPECT_FALSE(one(sim, {-1, 0.5, 0 * kDeg}).range);  // behind a wall, facing it
 }
 
 // The largest angle off the perpendicular (degrees) at which target `index`, at `at`, is heard
@@ -333,8 +333,8 @@ TEST(Simulator, MultiBounceByTheMirrorImage) {
   EXPECT_NEAR((e.point - V(3, 2)).norm(), 0.0, 1e-9);
   EXPECT_GT(*e.range, axis_distance(scene, sensor) + 1.0);
   // A pillar on the second leg blocks it.
-  const Scene blocked({Target::plane(V(-5, 0), V(5, 0)), Target::plane(V(4.5, 0.5), V(1.5, 3.5)),
-                       Target::cylinder(V(2, 1), 0.1)});
+  const Scene blocked(
+      {Target::plane(V(-5, 0), V(5, 0)), Target::plane(V(4.5, 0.5), V(1.5, 3.5)), Target::cylinder(V(2, 1), 0.1)});
   c.cylinder.miss = 1.0;
   EXPECT_FALSE(one(Simulator(blocked, c), sensor).range);
 }

@@ -1,9 +1,5 @@
 #include "data/sonar_log.h"
 
-#include <gtest/gtest.h>
-
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,7 +10,10 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 #include "support/bad_inputs.h"
@@ -156,8 +155,9 @@ TEST(SonarLog, WriteThenReadFile) {
 
 TEST(SonarLog, AcceptsOptionalAndEdgeCaseValues) {
   const SonarLog log = parse_log(with_frames(
-      R"({"t": 0, "odom": [0, 0, 0], "ranges": [0, null], "truth": null, "extra": 1},
-         {"t": 0, "odom": [1, 2, 3], "ranges": [10, 0.01]})"), "x");
+                                     R"({"t": 0, "odom": [0, 0, 0], "ranges": [0, null], "truth": null, "extra": 1},
+         {"t": 0, "odom": [1, 2, 3], "ranges": [10, 0.01]})"),
+                                 "x");
   EXPECT_EQ(log.min_range, 0.0);  // default
   ASSERT_EQ(log.frames.size(), 2u);
   EXPECT_FALSE(log.frames[0].truth);  // null truth = absent
@@ -254,8 +254,9 @@ TEST(SonarLog, EnforcesLimits) {
   limits.max_bytes = 50;
   expect_parse_error(with_frames(kFrame0), "", "larger than the limit of 50 bytes", limits);
   const std::string path = kData + "/good-log.json";
-  expect_message(input_error([&] { read_log(path, limits); }), path, "",
-                 "file is " + std::to_string(std::filesystem::file_size(path)) + " bytes, larger than the limit of 50 bytes");
+  expect_message(
+      input_error([&] { read_log(path, limits); }), path, "",
+      "file is " + std::to_string(std::filesystem::file_size(path)) + " bytes, larger than the limit of 50 bytes");
 }
 
 TEST(SonarLog, RejectsUnreadableFiles) {

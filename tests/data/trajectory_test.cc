@@ -1,11 +1,11 @@
 #include "data/trajectory.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "data/rings.h"

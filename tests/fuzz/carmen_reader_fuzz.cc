@@ -2,8 +2,6 @@
 // inputs starting with the gzip magic bytes, through a file (read_carmen, zlib). Whatever the
 // bytes, it throws InputError or returns scans with finite poses and ranges, and times that
 // never step backwards within a stream. Anything else is a finding.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include "data/carmen.h"
 #include "fuzz/check.h"

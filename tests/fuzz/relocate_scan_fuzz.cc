@@ -68,8 +68,10 @@ SonarLog decode(const std::uint8_t* data, std::size_t size) {
     frame.odom = odom;
     for (std::size_t i = 0; i < log.sensors.size(); ++i) {
       const std::uint16_t w = in.word();
-      if (w < 0xF000) frame.ranges.emplace_back(w * 12.0 / 0xF000);
-      else frame.ranges.emplace_back(std::nullopt);
+      if (w < 0xF000)
+        frame.ranges.emplace_back(w * 12.0 / 0xF000);
+      else
+        frame.ranges.emplace_back(std::nullopt);
     }
     log.frames.push_back(std::move(frame));
   }

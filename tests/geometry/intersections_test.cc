@@ -1,11 +1,11 @@
 // Line and circle position constraints (thesis Figs. 3-5 to 3-7) and their intersections.
 #include "geometry/intersections.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 namespace echoloc {
 namespace {
@@ -67,9 +67,9 @@ TEST(LineLine, RandomNonParallelPairsMeetOnBoth) {
 
 TEST(LineLine, ParallelGivesNone) {
   const Line l1 = make_line(V(1, 2), 0.5);
-  EXPECT_EQ(intersect(l1, make_line(V(1, 2), 3.0)).count, 0);   // distinct, same normal
-  EXPECT_EQ(intersect(l1, make_line(V(-1, -2), 1.0)).count, 0); // opposite normal
-  EXPECT_EQ(intersect(l1, l1).count, 0);                        // coincident: unconstrained
+  EXPECT_EQ(intersect(l1, make_line(V(1, 2), 3.0)).count, 0);    // distinct, same normal
+  EXPECT_EQ(intersect(l1, make_line(V(-1, -2), 1.0)).count, 0);  // opposite normal
+  EXPECT_EQ(intersect(l1, l1).count, 0);                         // coincident: unconstrained
 }
 
 // ---------------------------------------------------------------- line-circle
@@ -109,7 +109,7 @@ TEST(LineCircle, TangentGivesOnePoint) {
 TEST(LineCircle, MissGivesNone) {
   const Line l = make_line(V(0, 1), 1.0);
   EXPECT_EQ(intersect(l, Circle{V(0, 0), 0.5}).count, 0);
-  EXPECT_EQ(intersect(l, Circle{V(0, 0), 0.5}, 0.4).count, 0);  // misses by 0.5 > slack
+  EXPECT_EQ(intersect(l, Circle{V(0, 0), 0.5}, 0.4).count, 0);   // misses by 0.5 > slack
   EXPECT_EQ(intersect(l, Circle{V(0, 3), 1.0}, 0.99).count, 0);  // from the other side
 }
 

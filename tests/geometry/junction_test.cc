@@ -1,11 +1,11 @@
 // Sectors between the walls meeting at a point (geometry/junction.h).
 #include "geometry/junction.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 namespace echoloc {
 namespace {
@@ -94,9 +94,9 @@ TEST(Junction, TJunctionHasThreeSectors) {
   const auto s = junction_sectors(V(0, 0), walls);
   ASSERT_EQ(s.size(), 3u);
   EXPECT_NEAR(total_span(s), 2 * kPi, 1e-9);
-  const JunctionSector* right = sector_from(s, 0.0);         // 0 -> 90
-  const JunctionSector* left = sector_from(s, 0.5 * kPi);    // 90 -> 180
-  const JunctionSector* below = sector_from(s, kPi);         // 180 -> 360
+  const JunctionSector* right = sector_from(s, 0.0);       // 0 -> 90
+  const JunctionSector* left = sector_from(s, 0.5 * kPi);  // 90 -> 180
+  const JunctionSector* below = sector_from(s, kPi);       // 180 -> 360
   ASSERT_TRUE(right && left && below);
   EXPECT_NEAR(right->span, 0.5 * kPi, 1e-9);
   EXPECT_NEAR(left->span, 0.5 * kPi, 1e-9);

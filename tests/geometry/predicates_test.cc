@@ -3,11 +3,11 @@
 // in rounding; and the annular sector's bounding box (geometry/distances.h).
 #include "geometry/predicates.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "geometry/distances.h"
 

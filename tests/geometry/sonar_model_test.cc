@@ -2,12 +2,12 @@
 // full prediction of Scene (cone Eq. 3.2, range limits, wedges, occlusion, box queries).
 #include "geometry/sonar_model.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "geometry/pose2.h"
 #include "geometry/predicates.h"
@@ -23,7 +23,8 @@ constexpr double kDeg = kPi / 180.0;
 // Walls along a closed polygon, free space on the left of each edge.
 std::vector<Target> polygon(const std::vector<V>& v) {
   std::vector<Target> walls;
-  for (std::size_t k = 0; k < v.size(); ++k) walls.push_back(Target::plane(v[k], v[(k + 1) % v.size()], FreeSide::Left));
+  for (std::size_t k = 0; k < v.size(); ++k)
+    walls.push_back(Target::plane(v[k], v[(k + 1) % v.size()], FreeSide::Left));
   return walls;
 }
 
@@ -270,15 +271,15 @@ TEST(Occlusion, CellWalkAgreesWithEveryTargetTested) {
     const double t = q % 4 == 0 ? kPi / 2 * (q % 16 / 4) : ang(rng);  // every 4th axis-aligned
     V to = from + len(rng) * 1.5 * V(std::cos(t), std::sin(t));
     if (q % 7 == 1) to = V(from.x() + 1e-9 * (unit(rng) - 0.5), to.y());  // a hair off vertical
-    if (q % 11 == 2) {  // ending on a wall
+    if (q % 11 == 2) {                                                    // ending on a wall
       const Target& w = targets[q % 150];
       to = w.a + unit(rng) * (w.b - w.a);
     }
     const int ignore = q % 3 == 0 ? q % static_cast<int>(targets.size()) : -1;
     const bool expected = brute(from, to, ignore);
     blocked += expected;
-    ASSERT_EQ(scene.occluded(from, to, ignore), expected) << "path " << q << " from " << from.transpose() << " to "
-                                                           << to.transpose();
+    ASSERT_EQ(scene.occluded(from, to, ignore), expected)
+        << "path " << q << " from " << from.transpose() << " to " << to.transpose();
   }
   EXPECT_GT(blocked, paths / 5);  // both outcomes well represented
   EXPECT_LT(blocked, paths * 4 / 5);
@@ -298,8 +299,8 @@ TEST(Occlusion, CellWalkAgreesWithEveryTargetTested) {
     }
     const bool expected = brute(from, p, k);
     point_blocked += expected;
-    ASSERT_EQ(scene.occluded(from, p, k), expected) << "point " << k << " at " << p.transpose() << " from "
-                                                     << from.transpose();
+    ASSERT_EQ(scene.occluded(from, p, k), expected)
+        << "point " << k << " at " << p.transpose() << " from " << from.transpose();
   }
   EXPECT_GT(point_blocked, point_paths / 5);
   EXPECT_LT(point_blocked, point_paths * 4 / 5);
@@ -401,9 +402,12 @@ bool segment_touches(const V& a, const V& b, const Eigen::AlignedBox2d& box) {
 
 bool touches(const Target& t, const Eigen::AlignedBox2d& box) {
   switch (t.type) {
-    case TargetType::Plane: return segment_touches(t.a, t.b, box);
-    case TargetType::Cylinder: return box.squaredExteriorDistance(t.a) <= t.radius * t.radius;
-    default: return box.contains(t.a);
+    case TargetType::Plane:
+      return segment_touches(t.a, t.b, box);
+    case TargetType::Cylinder:
+      return box.squaredExteriorDistance(t.a) <= t.radius * t.radius;
+    default:
+      return box.contains(t.a);
   }
 }
 
@@ -432,7 +436,7 @@ TEST(SceneQuery, SupersetOfTargetsTouchingABox) {
     }
     total_found += found.size();
   }
-  EXPECT_GT(total_true, 100u);                   // the boxes did hit targets
+  EXPECT_GT(total_true, 100u);                        // the boxes did hit targets
   EXPECT_LT(total_found, 300u * targets.size() / 4);  // and the index did prune
   // A box entirely outside the map.
   std::vector<int> none;
@@ -472,7 +476,7 @@ TEST(SceneQuery, RingKeepsTargetsAtItsDistances) {
     in_box += all.size();
     in_ring += ring.size();
   }
-  EXPECT_GT(hits, 50u);              // the rings did cross targets
+  EXPECT_GT(hits, 50u);                // the rings did cross targets
   EXPECT_LT(in_ring, in_box * 3 / 4);  // and discarded cells the box alone keeps
 }
 

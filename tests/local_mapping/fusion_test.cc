@@ -1,12 +1,12 @@
 // Fusion of range circles into planes, points and circles (local_mapping/fusion.h).
 #include "local_mapping/fusion.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace echoloc::fusion {
 namespace {
@@ -42,7 +42,8 @@ TEST(Fusion, CirclesTooDifferentInRadiusHaveNoCommonTangent) {
 TEST(Fusion, TheIntersectionOfTwoCirclesIsTheCornerTheyMeet) {
   const Eigen::Vector2d corner(3.0, 2.0);
   const Eigen::Vector2d sa(0.0, 0.0), sb(1.0, -0.2);
-  const Ray a = ray(sa, std::atan2(2.0, 3.0), (corner - sa).norm()), b = ray(sb, std::atan2(2.2, 2.0), (corner - sb).norm());
+  const Ray a = ray(sa, std::atan2(2.0, 3.0), (corner - sa).norm()),
+            b = ray(sb, std::atan2(2.2, 2.0), (corner - sb).norm());
   Eigen::Vector2d points[2];
   ASSERT_EQ(common_points(a, b, points), 2);
   const double nearest = std::min((points[0] - corner).norm(), (points[1] - corner).norm());

@@ -2,11 +2,11 @@
 // from exact geometry, outliers left unexplained, and a simulated corridor drive.
 #include "local_mapping/local_map.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "data/rings.h"
@@ -107,7 +107,8 @@ double on_map_fraction(const LocalMap& m, const FeatureMap& map, const Pose2& at
     for (const Feature& g : map.features) {
       const Target& t = g.target;
       const Eigen::Vector2d tb = t.type == TargetType::Plane ? t.b : t.a;
-      nearest = std::min(nearest, std::max(point_segment_distance(a, t.a, tb), point_segment_distance(b, t.a, tb)) - t.radius);
+      nearest = std::min(nearest,
+                         std::max(point_segment_distance(a, t.a, tb), point_segment_distance(b, t.a, tb)) - t.radius);
     }
     on_map += nearest < 0.15;
   }
@@ -123,7 +124,8 @@ TEST(LocalMap, SimulatedCorridorDrivesGiveFeaturesOnTheMapsWalls) {
   // collinear wall pieces joined across a recess by echoes off its edges, which this strict
   // check counts as off the map). Realistic sonar (multipath mirror images are consistent
   // across views, crosstalk, misses): most are; alignment tolerates the rest.
-  for (const auto& [model, floor] : {std::pair{SimulatorConfig::ideal(), 0.8}, std::pair{SimulatorConfig::realistic(), 0.5}}) {
+  for (const auto& [model, floor] :
+       {std::pair{SimulatorConfig::ideal(), 0.8}, std::pair{SimulatorConfig::realistic(), 0.5}}) {
     std::mt19937_64 rng(4);
     const SonarLog log = simulate_trajectory(scene, ring_by_name("b21"), truth, model, OdometryConfig{}, rng);
     const int last = int(log.frames.size()) - 1;

@@ -1,10 +1,10 @@
 // Corners and edges derived from walls (maps/derive.h).
 #include "maps/derive.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace echoloc {
 namespace {
@@ -19,8 +19,8 @@ std::vector<V> points_of(const FeatureMap& m, TargetType type) {
 }
 
 int count_of(const FeatureMap& m, TargetType type) {
-  return static_cast<int>(std::count_if(m.features.begin(), m.features.end(),
-                                        [&](const Feature& f) { return f.target.type == type; }));
+  return static_cast<int>(
+      std::count_if(m.features.begin(), m.features.end(), [&](const Feature& f) { return f.target.type == type; }));
 }
 
 // Every expected point is present (within 1 mm) exactly once.
@@ -86,8 +86,8 @@ TEST(Derive, FreeWallEndsAreEdges) {
 }
 
 TEST(Derive, TwoSidedWallsMeetingGiveCornerAndEdge) {
-  const FeatureMap m =
-      derive_corners_and_edges({"thin", {{Target::plane(V(0, 0), V(2, 0)), {}}, {Target::plane(V(0, 0), V(0, 2)), {}}}});
+  const FeatureMap m = derive_corners_and_edges(
+      {"thin", {{Target::plane(V(0, 0), V(2, 0)), {}}, {Target::plane(V(0, 0), V(0, 2)), {}}}});
   // At the junction: a 90-degree free sector (corner) and a 270-degree one (edge); the two
   // free ends are edges.
   expect_points(points_of(m, TargetType::Corner), {V(0, 0)});

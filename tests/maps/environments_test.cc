@@ -2,8 +2,6 @@
 // counts, simple wall polygons, free boxes in free space, and the shipped JSON files up to date.
 #include "maps/environments.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -12,6 +10,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 
@@ -38,10 +38,18 @@ Counts count(const FeatureMap& m) {
   Counts c;
   for (const Feature& f : m.features) {
     switch (f.target.type) {
-      case TargetType::Plane: ++c.planes; break;
-      case TargetType::Corner: ++c.corners; break;
-      case TargetType::Edge: ++c.edges; break;
-      case TargetType::Cylinder: ++c.cylinders; break;
+      case TargetType::Plane:
+        ++c.planes;
+        break;
+      case TargetType::Corner:
+        ++c.corners;
+        break;
+      case TargetType::Edge:
+        ++c.edges;
+        break;
+      case TargetType::Cylinder:
+        ++c.cylinders;
+        break;
     }
   }
   return c;
@@ -320,9 +328,9 @@ TEST(Environments, BoxIsTheThesisBox) {
 TEST(Environments, MuseumIsAsymmetric) {
   // Mirror images of the walls about the room's centre lines are not all walls of the map.
   const std::vector<Target> w = planes(env("museum").map);
-  for (const auto& mirror : {+[](const V& p) { return V(10.0 - p.x(), p.y()); },
-                             +[](const V& p) { return V(p.x(), 10.0 - p.y()); },
-                             +[](const V& p) { return V(10.0 - p.x(), 10.0 - p.y()); }}) {
+  for (const auto& mirror :
+       {+[](const V& p) { return V(10.0 - p.x(), p.y()); }, +[](const V& p) { return V(p.x(), 10.0 - p.y()); },
+        +[](const V& p) { return V(10.0 - p.x(), 10.0 - p.y()); }}) {
     int matched = 0;
     for (const Target& t : w) {
       const V a = mirror(t.a), b = mirror(t.b);

@@ -4,11 +4,11 @@
 // centimetres; the person leaves nothing.
 #include "maps/extract.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "data/laser_points.h"
 #include "geometry/distances.h"
@@ -23,7 +23,7 @@ using V = Eigen::Vector2d;
 struct Room {
   std::vector<Target> walls;  // the structure: the room with a doorway at x in [5, 5.9], y = 0
   Target pillar = Target::cylinder(V(8.0, 5.0), 0.3);
-  std::vector<V> person;      // the walking person's centre at each scan
+  std::vector<V> person;  // the walking person's centre at each scan
   std::vector<Pose2> poses;
 };
 

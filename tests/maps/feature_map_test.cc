@@ -1,9 +1,5 @@
 #include "maps/feature_map.h"
 
-#include <gtest/gtest.h>
-
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,7 +10,10 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 #include "support/bad_inputs.h"
@@ -61,8 +60,7 @@ void expect_same(const FeatureMap& x, const FeatureMap& y) {
 }
 
 std::filesystem::path temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("echoloc-maps-test-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() / ("echoloc-maps-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }
@@ -114,11 +112,18 @@ TEST(FeatureMap, RoundTripKeepsFullPrecisionAndIds) {
     Feature f;
     const Eigen::Vector2d p(coordinate(rng), coordinate(rng));
     switch (i % 4) {
-      case 0: f.target = Target::plane(p, {coordinate(rng), coordinate(rng)},
-                                       static_cast<FreeSide>((i / 4) % 3)); break;
-      case 1: f.target = Target::corner(p); break;
-      case 2: f.target = Target::edge(p); break;
-      case 3: f.target = Target::cylinder(p, radius(rng)); break;
+      case 0:
+        f.target = Target::plane(p, {coordinate(rng), coordinate(rng)}, static_cast<FreeSide>((i / 4) % 3));
+        break;
+      case 1:
+        f.target = Target::corner(p);
+        break;
+      case 2:
+        f.target = Target::edge(p);
+        break;
+      case 3:
+        f.target = Target::cylinder(p, radius(rng));
+        break;
     }
     if (i % 3 == 0) f.id = std::int64_t{i} - 100;
     if (i % 3 == 1) f.id = "id-" + std::to_string(i);
@@ -226,8 +231,8 @@ TEST(FeatureMap, RejectsMalformedFeatures) {
                      "\"p\"[1] = -1000000.5 exceeds the coordinate limit of 1000000.0");
   expect_parse_error(with_features(R"({"type": "plane", "a": [0.5, 0.5], "b": [0.5, 0.5]})"), "feature 0",
                      "plane has zero length");
-  expect_parse_error(with_features(R"({"type": "plane", "a": [0.5, 0.5], "b": [0.5, 0.5000000000005]})"),
-                     "feature 0", "plane has zero length");
+  expect_parse_error(with_features(R"({"type": "plane", "a": [0.5, 0.5], "b": [0.5, 0.5000000000005]})"), "feature 0",
+                     "plane has zero length");
   expect_parse_error(with_features(R"({"type": "cylinder", "c": [0, 0], "r": "1"})"), "feature 0",
                      "\"r\" must be a finite number, got string '1'");
   expect_parse_error(with_features(R"({"type": "cylinder", "c": [0, 0], "r": null})"), "feature 0",
@@ -236,25 +241,24 @@ TEST(FeatureMap, RejectsMalformedFeatures) {
                      "cylinder radius \"r\" must be > 0");
   expect_parse_error(with_features(R"({"type": "cylinder", "c": [0, 0], "r": 2e6})"), "feature 0",
                      "exceeds the coordinate limit");
-  expect_parse_error(with_features(R"({"type": "plane", "a": [0, 0], "b": [1, 0], "free_side": "LEFT"})"),
-                     "feature 0", "\"free_side\" must be \"left\" or \"right\"");
-  expect_parse_error(with_features(R"({"type": "plane", "a": [0, 0], "b": [1, 0], "free_side": null})"),
-                     "feature 0", "\"free_side\" must be \"left\" or \"right\"");
+  expect_parse_error(with_features(R"({"type": "plane", "a": [0, 0], "b": [1, 0], "free_side": "LEFT"})"), "feature 0",
+                     "\"free_side\" must be \"left\" or \"right\"");
+  expect_parse_error(with_features(R"({"type": "plane", "a": [0, 0], "b": [1, 0], "free_side": null})"), "feature 0",
+                     "\"free_side\" must be \"left\" or \"right\"");
   expect_parse_error(with_features(R"({"type": "corner", "p": [0, 0], "id": true})"), "feature 0",
                      "\"id\" must be an integer or a string, got true");
   expect_parse_error(with_features(R"({"type": "corner", "p": [0, 0], "id": null})"), "feature 0",
                      "\"id\" must be an integer or a string, got null");
   expect_parse_error(with_features(R"({"type": "corner", "p": [0, 0], "id": 1.0})"), "feature 0",
                      "\"id\" must be an integer or a string, got 1.0");
-  expect_parse_error(with_features(R"({"type": "corner", "p": [0, 0], "id": 18446744073709551615})"),
-                     "feature 0", "\"id\" 18446744073709551615 is out of range");
+  expect_parse_error(with_features(R"({"type": "corner", "p": [0, 0], "id": 18446744073709551615})"), "feature 0",
+                     "\"id\" 18446744073709551615 is out of range");
 }
 
 TEST(FeatureMap, MessagesStayOnOneLine) {
   // Control characters in a quoted value or in the source name are escaped.
-  const std::string message = input_error([] {
-    parse_map(with_features(R"({"type": "wall\nsecond line"})"), "two\nlines.json");
-  });
+  const std::string message =
+      input_error([] { parse_map(with_features(R"({"type": "wall\nsecond line"})"), "two\nlines.json"); });
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   EXPECT_NE(message.find("unknown type 'wall\\nsecond line'"), std::string::npos) << message;
   const std::string long_type(10000, 'x');
@@ -325,8 +329,7 @@ TEST(FeatureMap, ChecksTheFileSizeBeforeParsing) {
   const std::string path = kData + "/good-map.json";
   const std::string message = input_error([&] { read_map(path, limits); });
   expect_message(message, path, "", "larger than the limit of 100 bytes");
-  EXPECT_NE(message.find("file is " + std::to_string(std::filesystem::file_size(path)) + " bytes"),
-            std::string::npos)
+  EXPECT_NE(message.find("file is " + std::to_string(std::filesystem::file_size(path)) + " bytes"), std::string::npos)
       << message;
 }
 

@@ -1,9 +1,9 @@
 // maps/free_space.h: the rasterised free grid agrees with is_free at every cell centre.
 #include "maps/free_space.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+
+#include <gtest/gtest.h>
 
 #include "geometry/distances.h"
 #include "geometry/errors.h"
@@ -20,14 +20,19 @@ TEST(FreeGrid, AgreesWithIsFreeAtEveryCellCentre) {
       int free = 0;
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i) {
-          ASSERT_EQ(g.at(i, j), is_free(scene.map, g.centre(i, j), clearance)) << scene.map.name << " " << i << " " << j;
+          ASSERT_EQ(g.at(i, j), is_free(scene.map, g.centre(i, j), clearance))
+              << scene.map.name << " " << i << " " << j;
           free += g.at(i, j);
         }
       EXPECT_GT(free, 100) << scene.map.name;
     }
   }
-  EXPECT_FALSE(free_grid(testing::l_room().map, Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), 0.1, 0.0).at(-1, 0));
-  EXPECT_THROW(free_grid(testing::l_room().map, Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), 0.0, 0.0), ConfigError);
+  EXPECT_FALSE(
+      free_grid(testing::l_room().map, Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), 0.1, 0.0)
+          .at(-1, 0));
+  EXPECT_THROW(
+      free_grid(testing::l_room().map, Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)), 0.0, 0.0),
+      ConfigError);
 }
 
 TEST(FreeGrid, ClosedWallsAreToldFromOpenOnes) {
@@ -46,9 +51,10 @@ TEST(FreeGrid, ClosedWallsAreToldFromOpenOnes) {
     for (int i = 0; i < g.nx; ++i) {
       double nearest = 1e9;
       for (const Feature& f : open.features)
-        if (f.target.occludes()) nearest = std::min(nearest, f.target.type == TargetType::Plane
-                                                                 ? point_segment_distance(g.centre(i, j), f.target.a, f.target.b)
-                                                                 : (g.centre(i, j) - f.target.a).norm() - f.target.radius);
+        if (f.target.occludes())
+          nearest = std::min(nearest, f.target.type == TargetType::Plane
+                                          ? point_segment_distance(g.centre(i, j), f.target.a, f.target.b)
+                                          : (g.centre(i, j) - f.target.a).norm() - f.target.radius);
       ASSERT_EQ(g.at(i, j), nearest >= 0.3) << i << " " << j;
     }
 }

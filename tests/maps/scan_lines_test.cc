@@ -3,10 +3,10 @@
 // at a doorway, a pillar as an arc, and the exact merging of line moments.
 #include "maps/scan_lines.h"
 
-#include <gtest/gtest.h>
-
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "data/laser_points.h"
 #include "geometry/errors.h"

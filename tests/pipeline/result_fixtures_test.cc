@@ -14,8 +14,7 @@ TEST(ResultFixtures, RejectsEveryBadFixtureAsDocumented) {
   for (const testing::BadInput& f : rows) {
     SCOPED_TRACE(f.file);
     const std::string path = testing::kBadInputs + "/" + f.file;
-    testing::expect_message(testing::input_error([&] { read_result(path); }), path, f.where, f.problem,
-                            {"solution "});
+    testing::expect_message(testing::input_error([&] { read_result(path); }), path, f.where, f.problem, {"solution "});
   }
   testing::expect_table_covers_every_file("result-");
 }

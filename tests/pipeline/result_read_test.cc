@@ -1,10 +1,10 @@
 // Reading results back (pipeline/result_json.h: parse_result, to_relocation_result): what
 // result_json writes reads back the same, and every malformed result fails with one line
 // "<source>: <where>: <problem>" as the map and log readers do.
-#include <gtest/gtest.h>
-
 #include <numbers>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "geometry/errors.h"
@@ -64,7 +64,8 @@ TEST(ResultRead, WhatIsWrittenReadsBack) {
 
 TEST(ResultRead, AlignmentResultsNeedNoFrames) {
   const ResultRecord r = parse_result(
-      R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matches": 3, "matched": [{"feature": 4, "local_feature": 0}]}]})", "a.json");
+      R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matches": 3, "matched": [{"feature": 4, "local_feature": 0}]}]})",
+      "a.json");
   EXPECT_EQ(r.first, -1);
   ASSERT_EQ(r.solutions.size(), 1u);
   EXPECT_EQ(r.solutions[0].matched[0].local_feature, 0);
@@ -79,7 +80,8 @@ TEST(ResultRead, RejectsMalformedResults) {
   expect_rejected(R"({"solutions": {}})", "-", "\"solutions\" must be an array, got an object");
   expect_rejected(R"({"first": 4, "last": 2, "solutions": []})", "-", "\"first\" 4 comes after \"last\" 2");
   expect_rejected(R"({"first": 4, "solutions": []})", "-", "\"last\" is missing");
-  expect_rejected(R"({"first": -1, "last": 2, "solutions": []})", "-", "\"first\" must be a non-negative integer, got -1");
+  expect_rejected(R"({"first": -1, "last": 2, "solutions": []})", "-",
+                  "\"first\" must be a non-negative integer, got -1");
   expect_rejected(R"({"solutions": [], "elapsed_ms": -3})", "-", "\"elapsed_ms\" must be >= 0");
   expect_rejected(R"({"solutions": [], "complete": "yes"})", "-", "\"complete\" must be true or false");
   expect_rejected(R"({"solutions": [3]})", "solution 0", "expected an object, got 3");
@@ -89,19 +91,23 @@ TEST(ResultRead, RejectsMalformedResults) {
   expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 1e999}]})", "solution 0", "number out of range");
   expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matches": 2.5}]})", "solution 0",
                   "\"matches\" must be a non-negative integer, got 2.5");
-  expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matches": 4294967296}]})", "solution 0", "\"matches\" 4294967296 is too large");
+  expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matches": 4294967296}]})", "solution 0",
+                  "\"matches\" 4294967296 is too large");
   expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "rms": -1}]})", "solution 0", "\"rms\" must be >= 0");
-  expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": {}}]})", "solution 0", "\"matched\" must be an array");
+  expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": {}}]})", "solution 0",
+                  "\"matched\" must be an array");
   expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": [{"frame": 0, "sensor": 1}]}]})",
                   "solution 0: matched 0", "\"feature\" is missing");
   expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": [{"feature": 2, "frame": 0}]}]})",
                   "solution 0: matched 0", "a matched return needs \"frame\" and \"sensor\"");
-  expect_rejected(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": [{"feature": 2, "frame": 0, "sensor": "a"}]}]})",
-                  "solution 0: matched 0", "\"sensor\" must be a non-negative integer, got string 'a'");
+  expect_rejected(
+      R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": [{"feature": 2, "frame": 0, "sensor": "a"}]}]})",
+      "solution 0: matched 0", "\"sensor\" must be a non-negative integer, got string 'a'");
   std::string deep = R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "extra": )";
   deep += std::string(100, '[') + std::string(100, ']') + "}]}";
   expect_rejected(deep, "solution 0", "JSON nested deeper than 64 levels");
-  EXPECT_NE(testing::input_error([] { read_result(kData + "/no-such-result.json"); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(testing::input_error([] { read_result(kData + "/no-such-result.json"); }).find("cannot open"),
+            std::string::npos);
 }
 
 TEST(ResultRead, RejectsMatchesOutsideTheMapOrTheLog) {
@@ -109,7 +115,8 @@ TEST(ResultRead, RejectsMatchesOutsideTheMapOrTheLog) {
   const SonarLog log = read_log(kData + "/good-log.json");
   const std::vector<Observation> obs = observations(log, 0, 0);  // frame 0: sensors 0 and 1
   const auto message = [&](const std::string& matched) {
-    const ResultRecord r = parse_result(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": [)" + matched + "]}]}", "r.json");
+    const ResultRecord r =
+        parse_result(R"({"solutions": [{"x": 1, "y": 2, "theta": 0, "matched": [)" + matched + "]}]}", "r.json");
     return testing::input_error([&] { to_relocation_result(r, map, obs, "r.json"); });
   };
   testing::expect_message(message(R"({"feature": 8, "frame": 0, "sensor": 0})"), "r.json", "solution 0: matched 0",

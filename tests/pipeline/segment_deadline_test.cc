@@ -3,11 +3,11 @@
 // its own. Adversarial segments (parallel walls, every range equal) must come back within the
 // deadline plus a margin as generous as the single-scan deadline tests' (noisy machines,
 // sanitizer builds), marked incomplete only once it has passed.
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+
+#include <gtest/gtest.h>
 
 #include "data/rings.h"
 #include "pipeline/segment_relocation.h"

@@ -4,15 +4,15 @@
 // verification with every return, and the later stages where that explains too little
 // (pipeline/segment_relocation.h). Floors are the measured top-1 rates less a margin of about
 // one segment in twenty.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <string>
 
+#include <gtest/gtest.h>
+
+#include "evaluation/evaluate.h"
 #include "geometry/errors.h"
 #include "maps/feature_map.h"
-#include "evaluation/evaluate.h"
 #include "pipeline/segment_relocation.h"
 #include "support/datasets.h"
 #include "support/identical.h"
@@ -62,8 +62,8 @@ TEST_P(SegmentRegression, TopOneSuccessStaysAboveItsFloor) {
 // the returns (no last-frame search below SegmentConfig::scan_below) gave 14/16 and 14/17.
 INSTANTIATE_TEST_SUITE_P(Drives, SegmentRegression,
                          ::testing::Values(Floor{"building1", 40, 20, 0.94}, Floor{"building5", 40, 20, 0.94},
-                                           Floor{"infinite_corridor", 40, 40, 0.95},
-                                           Floor{"building5", 10, 25, 0.93}, Floor{"infinite_corridor", 10, 100, 0.94}),
+                                           Floor{"infinite_corridor", 40, 40, 0.95}, Floor{"building5", 10, 25, 0.93},
+                                           Floor{"infinite_corridor", 10, 100, 0.94}),
                          [](const auto& info) {
                            return std::string(info.param.env) + "_w" + std::to_string(info.param.window);
                          });
@@ -128,7 +128,9 @@ TEST(SegmentRelocation, VerifiedPosesConvergeBeforeTheWholeTreeIsJudgedNeeded) {
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   const Pose2 truth = *d.log.frames[739].truth;
   const double returns = double(observations(d.log, 700, 739).size());
-  const auto share = [&](const RelocationResult& r) { return r.solutions.empty() ? 0.0 : r.solutions[0].matches / returns; };
+  const auto share = [&](const RelocationResult& r) {
+    return r.solutions.empty() ? 0.0 : r.solutions[0].matches / returns;
+  };
   SegmentConfig before_tree;  // the stages before the whole tree, as they were
   before_tree.converge_rounds = 0;
   before_tree.search_below = 0.0;

@@ -2,8 +2,6 @@
 // seeded trials on a synthetic corridor, self-alignment, a symmetric room, config errors.
 #include "relocation/align.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -13,6 +11,8 @@
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 #include "relocation/align_features.h"
@@ -27,8 +27,7 @@ using Eigen::Vector2d;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 bool near_pose(const Pose2& a, const Pose2& b, double metres, double radians) {
-  return std::hypot(a.x - b.x, a.y - b.y) <= metres &&
-         std::abs(wrap_angle(a.theta - b.theta)) <= radians;
+  return std::hypot(a.x - b.x, a.y - b.y) <= metres && std::abs(wrap_angle(a.theta - b.theta)) <= radians;
 }
 
 // ------------------------------------------------------------- the global index's bitmap
@@ -149,9 +148,7 @@ void add(FeatureMap& map, Target t) { map.features.push_back({std::move(t), {}})
 // spacing and sizes are irregular (a corridor with exactly repeated doors is ambiguous).
 FeatureMap corridor() {
   std::mt19937 rng(20240611);
-  const auto uniform = [&](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
+  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   FeatureMap m;
   m.name = "corridor";
   const double length = 60.0, width = 2.4;
@@ -182,8 +179,7 @@ FeatureMap corridor() {
   }
   add(m, Target::plane({0.0, 0.0}, {0.0, width}));
   add(m, Target::plane({length, 0.0}, {length, width}));
-  for (const Vector2d& c :
-       {Vector2d(0, 0), Vector2d(0, width), Vector2d(length, 0), Vector2d(length, width)}) {
+  for (const Vector2d& c : {Vector2d(0, 0), Vector2d(0, width), Vector2d(length, 0), Vector2d(length, width)}) {
     add(m, Target::corner(c));
   }
   for (int k = 0; k < 6; ++k) {
@@ -195,8 +191,8 @@ FeatureMap corridor() {
 
 // The part of segment ab inside the circle (centre, radius), as parameters t0 <= t1 in [0, 1];
 // false if none.
-bool clip_to_circle(const Vector2d& a, const Vector2d& b, const Vector2d& centre, double radius,
-                    double& t0, double& t1) {
+bool clip_to_circle(const Vector2d& a, const Vector2d& b, const Vector2d& centre, double radius, double& t0,
+                    double& t1) {
   const Vector2d d = b - a, f = a - centre;
   const double qa = d.squaredNorm(), qb = 2.0 * f.dot(d), qc = f.squaredNorm() - radius * radius;
   const double disc = qb * qb - 4.0 * qa * qc;
@@ -214,9 +210,7 @@ struct Trial {
 // A sub-map of the features within `radius` of a point of the corridor (planes clipped to the
 // circle), 20 % of them dropped, 2 cm noise, 10 % spurious features, in the frame `truth`.
 Trial cut_local_map(const FeatureMap& global, std::mt19937& rng, double radius = 8.0) {
-  const auto uniform = [&](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
+  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   std::normal_distribution<double> noise(0.0, 0.02);
   const Vector2d centre(uniform(8.0, 52.0), uniform(0.4, 2.0));
 
@@ -287,8 +281,7 @@ TEST(Align, CorridorSubMapsAreFoundInNinetyFivePercentOfTrials) {
     const std::clock_t cpu_start = std::clock();
     const RelocationResult result = align(global, trial.local);
     cpu_ms += 1000.0 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
     stats.pairings += result.stats.pairings;
     stats.constraint_passed += result.stats.constraint_passed;
@@ -296,28 +289,26 @@ TEST(Align, CorridorSubMapsAreFoundInNinetyFivePercentOfTrials) {
     stats.feasible_poses += result.stats.feasible_poses;
     stats.refined += result.stats.refined;
     worst_ms = std::max(worst_ms, ms);
-    const bool found = !result.solutions.empty() &&
-                       near_pose(result.solutions.front().pose, trial.truth, 0.10, 3.0 * kDeg);
+    const bool found =
+        !result.solutions.empty() && near_pose(result.solutions.front().pose, trial.truth, 0.10, 3.0 * kDeg);
     successes += found;
     if (!found) {
-      std::cout << "trial " << seed << ": truth " << trial.truth.x << " " << trial.truth.y << " "
-                << trial.truth.theta << ", " << result.solutions.size() << " solutions";
+      std::cout << "trial " << seed << ": truth " << trial.truth.x << " " << trial.truth.y << " " << trial.truth.theta
+                << ", " << result.solutions.size() << " solutions";
       if (!result.solutions.empty()) {
         const Solution& s = result.solutions.front();
-        std::cout << ", top " << s.pose.x << " " << s.pose.y << " " << s.pose.theta << " K "
-                  << s.matches << " rms " << s.rms;
+        std::cout << ", top " << s.pose.x << " " << s.pose.y << " " << s.pose.theta << " K " << s.matches << " rms "
+                  << s.rms;
       }
       std::cout << "\n";
     }
   }
-  std::cout << "corridor: " << global.features.size() << " features; local maps "
-            << local_features / trials << " features on average; " << successes << "/" << trials
-            << " found; " << total_ms / trials << " ms mean wall time (" << cpu_ms / trials
-            << " ms CPU), " << worst_ms << " ms worst\n"
-            << "per trial: " << stats.pairings / trials << " pairings, "
-            << stats.constraint_passed / trials << " passed the binary constraints, "
-            << stats.trial_poses / trials << " trial poses, " << stats.feasible_poses / trials
-            << " feasible, " << stats.refined / trials << " refinements\n";
+  std::cout << "corridor: " << global.features.size() << " features; local maps " << local_features / trials
+            << " features on average; " << successes << "/" << trials << " found; " << total_ms / trials
+            << " ms mean wall time (" << cpu_ms / trials << " ms CPU), " << worst_ms << " ms worst\n"
+            << "per trial: " << stats.pairings / trials << " pairings, " << stats.constraint_passed / trials
+            << " passed the binary constraints, " << stats.trial_poses / trials << " trial poses, "
+            << stats.feasible_poses / trials << " feasible, " << stats.refined / trials << " refinements\n";
   RecordProperty("mean_ms", std::to_string(total_ms / trials));
   EXPECT_GE(successes, 95);
 }
@@ -337,13 +328,12 @@ TEST(Align, ThePigeonholeBoundFindsTheSameCorridorPlacesFromFewerPairings) {
     for (int k = 0; k < 2; ++k) {
       const RelocationResult result = align(global, trial.local, k == 0 ? AlignConfig{} : bounded);
       pairings[k] += result.stats.pairings;
-      found[k] += !result.solutions.empty() &&
-                  near_pose(result.solutions.front().pose, trial.truth, 0.10, 3.0 * kDeg);
+      found[k] += !result.solutions.empty() && near_pose(result.solutions.front().pose, trial.truth, 0.10, 3.0 * kDeg);
     }
   }
   std::cout << "every pair: " << found[0] << "/" << trials << ", " << pairings[0] / trials
-            << " pairings a trial; pigeonhole bound: " << found[1] << "/" << trials << ", "
-            << pairings[1] / trials << "\n";
+            << " pairings a trial; pigeonhole bound: " << found[1] << "/" << trials << ", " << pairings[1] / trials
+            << "\n";
   EXPECT_GE(found[0], 37);
   EXPECT_GE(found[1], found[0] - 1);
   EXPECT_LT(5 * pairings[1], pairings[0]);
@@ -370,8 +360,7 @@ TEST(Align, SolutionsAreConsistentMatches) {
     if (k > 0) {
       EXPECT_LT(best.assignment[k - 1].observation, m.observation);
     }
-    EXPECT_EQ(trial.local.features[m.observation].target.type,
-              global.features[m.target].target.type);
+    EXPECT_EQ(trial.local.features[m.observation].target.type, global.features[m.target].target.type);
     EXPECT_LE(m.residual, AlignConfig{}.position_tolerance);
     targets.push_back(m.target);
     sum += m.residual * m.residual;
@@ -389,8 +378,7 @@ TEST(Align, AMapAlignedToItselfGivesTheIdentity) {
   const RelocationResult result = align(map, map);
   ASSERT_FALSE(result.solutions.empty());
   const Solution& best = result.solutions.front();
-  EXPECT_TRUE(near_pose(best.pose, Pose2{}, 1e-6, 1e-6))
-      << best.pose.x << " " << best.pose.y << " " << best.pose.theta;
+  EXPECT_TRUE(near_pose(best.pose, Pose2{}, 1e-6, 1e-6)) << best.pose.x << " " << best.pose.y << " " << best.pose.theta;
   EXPECT_EQ(best.matches, int(map.features.size()));
   EXPECT_LT(best.rms, 1e-6);
   for (const Match& m : best.assignment) EXPECT_EQ(m.observation, m.target);
@@ -428,8 +416,7 @@ TEST(Align, PlanesAloneFixThePose) {
   for (int k = 0; k < 5; ++k) add(global, Target::plane(c[k], c[(k + 1) % 5]));
   const Pose2 truth{2.0, 1.0, 0.5};
   for (const Feature& f : global.features) {
-    add(local,
-        Target::plane(truth.inverse_transform(f.target.a), truth.inverse_transform(f.target.b)));
+    add(local, Target::plane(truth.inverse_transform(f.target.a), truth.inverse_transform(f.target.b)));
   }
   const RelocationResult result = align(global, local);
   ASSERT_FALSE(result.solutions.empty());

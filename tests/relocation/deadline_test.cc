@@ -4,17 +4,17 @@
 // passed, with well-formed solutions. The margin is generous (noisy machines, sanitizer builds):
 // a 300 ms deadline must return within 1.3 s. The time and memory counted include building the
 // Relocator: its per-map index grows as the search needs it, inside the deadline.
-#include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include "data/rings.h"
 #include "data/simulator.h"
@@ -39,7 +39,7 @@ const Scene& scene(const std::string& name) {
   static std::map<std::string, Scene> made;
   auto it = made.find(name);
   if (it == made.end()) {
-    const FeatureMap map = name == "random walls" ? testing::random_walls(5000)
+    const FeatureMap map = name == "random walls"     ? testing::random_walls(5000)
                            : name == "parallel walls" ? testing::parallel_walls()
                                                       : testing::corridor(60.0).map;
     it = made.emplace(name, make_scene(map)).first;
@@ -117,9 +117,7 @@ TEST(Deadline, ParallelWallsSegmentOfEqualScans) {
   expect_bounded("parallel walls", obs);
 }
 
-TEST(Deadline, Corridor48SonarsEveryRangeEqual) {
-  expect_bounded("corridor", testing::equal_ranges(kRing48, 1.1));
-}
+TEST(Deadline, Corridor48SonarsEveryRangeEqual) { expect_bounded("corridor", testing::equal_ranges(kRing48, 1.1)); }
 
 // A deadline that is not reached changes nothing: same solutions as without one.
 TEST(Deadline, UnreachedDeadlineChangesNothing) {
@@ -129,7 +127,8 @@ TEST(Deadline, UnreachedDeadlineChangesNothing) {
   const Relocator with(make_scene(scene.map), generous), without(make_scene(scene.map), RelocationConfig{});
   std::mt19937_64 rng(3);
   const std::vector<Pose2> ring = ring_b21();
-  const auto ranges = simulate_scan(make_scene(scene.map), ring, testing::random_pose(scene, rng), SimulatorConfig{}, rng);
+  const auto ranges =
+      simulate_scan(make_scene(scene.map), ring, testing::random_pose(scene, rng), SimulatorConfig{}, rng);
   std::vector<Observation> obs;
   for (std::size_t i = 0; i < ring.size(); ++i)
     if (ranges[i]) obs.push_back({ring[i], *ranges[i], 0, static_cast<int>(i), 0.0});

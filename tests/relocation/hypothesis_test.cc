@@ -2,12 +2,12 @@
 // (generate_locations, Figs. 3-5 to 3-7) and the binary constraints that prune pairings.
 #include "relocation/hypothesis.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
-#include <random>
 #include <numbers>
+#include <random>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "data/rings.h"
@@ -28,9 +28,12 @@ enum class Kind { Plane, Corner, Cylinder };
 
 const char* name(Kind k) {
   switch (k) {
-    case Kind::Plane: return "plane";
-    case Kind::Corner: return "corner";
-    case Kind::Cylinder: return "cylinder";
+    case Kind::Plane:
+      return "plane";
+    case Kind::Corner:
+      return "corner";
+    case Kind::Cylinder:
+      return "cylinder";
   }
   return "?";
 }
@@ -46,8 +49,10 @@ Target target_for(Kind kind, const Pose2& s, double range, double off) {
       const V foot = p + range * u, d(-u.y(), u.x());
       return Target::plane(foot - 3.0 * d, foot + 3.0 * d, FreeSide::Left);
     }
-    case Kind::Corner: return Target::corner(p + range * u);
-    case Kind::Cylinder: return Target::cylinder(p + (range + 0.3) * u, 0.3);
+    case Kind::Corner:
+      return Target::corner(p + range * u);
+    case Kind::Cylinder:
+      return Target::cylinder(p + (range + 0.3) * u, 0.3);
   }
   return {};
 }
@@ -105,8 +110,8 @@ TEST(Echoes, MakeEchoesKeepsSensorOffsetsAndFiltersRanges) {
   const auto ring = ring_b21();
   ASSERT_EQ(ring.size(), 24u);
   for (const Pose2& s : ring) EXPECT_NEAR(s.translation().norm(), 0.26, 1e-12);  // off centre
-  const std::vector<Observation> obs{{ring[3], 1.5, 0, 3, 0}, {ring[4], 0.05, 0, 4, 0}, {ring[5], 12.0, 0, 5, 0},
-                                     {ring[6], 2.0, 0, 6, 0}};
+  const std::vector<Observation> obs{
+      {ring[3], 1.5, 0, 3, 0}, {ring[4], 0.05, 0, 4, 0}, {ring[5], 12.0, 0, 5, 0}, {ring[6], 2.0, 0, 6, 0}};
   const auto e = make_echoes(obs, 0.1, 10.0);
   ASSERT_EQ(e.size(), 2u);
   EXPECT_EQ(e[0].observation, 0);
@@ -158,7 +163,8 @@ TEST_P(GenerateLocations, RecoversTheTruthFromOffCentreSensors) {
   // Headings not aligned to the axes; sensors 30 and 105 degrees off the robot's heading.
   for (const Pose2& truth : {Pose2{3.2, 1.7, 0.37}, Pose2{-1.4, 2.9, -2.61}, Pose2{0.3, -4.1, 1.9}}) {
     for (bool swap : {false, true}) {
-      const Pairing p = swap ? Pairing(c.b, c.a, truth, 7, 2, 1.6, 2.3, 0, 0) : Pairing(c.a, c.b, truth, 2, 7, 2.3, 1.6, 0, 0);
+      const Pairing p =
+          swap ? Pairing(c.b, c.a, truth, 7, 2, 1.6, 2.3, 0, 0) : Pairing(c.a, c.b, truth, 2, 7, 2.3, 1.6, 0, 0);
       ASSERT_EQ(p.echoes.size(), 2u);
       TrialPose out[2];
       const int n = generate_locations(p.echoes[0], p.fi, p.echoes[1], p.fj, config, out);

@@ -3,8 +3,6 @@
 // through Relocator).
 #include "relocation/matching.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -12,6 +10,8 @@
 #include <optional>
 #include <random>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "data/rings.h"
@@ -27,7 +27,8 @@ using V = Eigen::Vector2d;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-std::vector<Observation> scan_observations(const std::vector<Pose2>& ring, const std::vector<std::optional<double>>& ranges) {
+std::vector<Observation> scan_observations(const std::vector<Pose2>& ring,
+                                           const std::vector<std::optional<double>>& ranges) {
   std::vector<Observation> obs;
   for (std::size_t i = 0; i < ring.size(); ++i)
     if (ranges[i]) obs.push_back({ring[i], *ranges[i], 0, static_cast<int>(i), 0.0});
@@ -173,7 +174,9 @@ TEST(MatchRemaining, SkipsEchoesAlreadyMatchedAndStopsWhenNeededIsOutOfReach) {
   HeadingInterval h{-0.05, 0.05};
   std::vector<Match> matches{{echoes[0].observation, 2, 0.0}};
   ASSERT_TRUE(matcher.match_remaining(truth, echoes, h, matches, 0));
-  EXPECT_EQ(std::count_if(matches.begin(), matches.end(), [&](const Match& m) { return m.observation == echoes[0].observation; }), 1);
+  EXPECT_EQ(std::count_if(matches.begin(), matches.end(),
+                          [&](const Match& m) { return m.observation == echoes[0].observation; }),
+            1);
   EXPECT_GT(matches.size(), 5u);
   // More matches needed than echoes: false.
   HeadingInterval h2{-0.05, 0.05};
@@ -202,8 +205,10 @@ TEST(MatchRemaining, UniqueFeaturesMatchesEachTargetAtMostOnce) {
       for (const Match& m : matches) ++uses[m.target];
       int repeats = 0;
       for (auto [t, n] : uses) repeats += n - 1;
-      if (c == &unique) EXPECT_EQ(repeats, 0) << "trial " << trial;
-      else repeats_shared += repeats;
+      if (c == &unique)
+        EXPECT_EQ(repeats, 0) << "trial " << trial;
+      else
+        repeats_shared += repeats;
     }
   }
   // Without the option adjacent sonars share walls, so the option is what made the difference.
@@ -214,12 +219,13 @@ TEST(MatchRemaining, UniqueFeaturesMatchesEachTargetAtMostOnce) {
 // is 2 m above wall A (y = 0), its left sensor (facing +x) 4.74 m from wall B (x = 10).
 TEST(Matcher, FeasibleChecksRangeConeAndOcclusionOfBothPairings) {
   const RelocationConfig config;
-  const Target a = Target::plane(V(0, 0), V(10, 0), FreeSide::Left), b = Target::plane(V(10, 0), V(10, 10), FreeSide::Left);
+  const Target a = Target::plane(V(0, 0), V(10, 0), FreeSide::Left),
+               b = Target::plane(V(10, 0), V(10, 10), FreeSide::Left);
   const Pose2 robot{5.0, 2.26, -0.5 * kPi};
   const Pose2 front{0.26, 0.0, 0.0}, left{0.0, 0.26, 0.5 * kPi};
   const Pose2 left_turned{0.0, 0.26, 0.5 * kPi + 40 * kDeg};  // same place, axis 40 deg off wall B's normal
-  const std::vector<Observation> obs{{front, 2.0, 0, 0, 0.0}, {left, 4.74, 0, 1, 0.0}, {left, 4.95, 0, 2, 0.0},
-                                     {left_turned, 4.74, 0, 3, 0.0}};
+  const std::vector<Observation> obs{
+      {front, 2.0, 0, 0, 0.0}, {left, 4.74, 0, 1, 0.0}, {left, 4.95, 0, 2, 0.0}, {left_turned, 4.74, 0, 3, 0.0}};
   const auto e = make_echoes(obs, 0.0, 10.0);
   ASSERT_EQ(e.size(), 4u);
   const Scene scene({a, b});
@@ -326,9 +332,9 @@ TEST(ClusterAndRank, HeadingsClusterAcrossThePiSeam) {
 
 TEST(ClusterAndRank, RanksByMatchesThenRms) {
   const RelocationConfig config;
-  const auto out = cluster_and_rank(
-      {solution(0, 0, 0, 6, 0.001), solution(5, 0, 0, 8, 0.05), solution(10, 0, 0, 8, 0.02), solution(15, 0, 0, 7, 0.0)},
-      config);
+  const auto out = cluster_and_rank({solution(0, 0, 0, 6, 0.001), solution(5, 0, 0, 8, 0.05),
+                                     solution(10, 0, 0, 8, 0.02), solution(15, 0, 0, 7, 0.0)},
+                                    config);
   ASSERT_EQ(out.size(), 4u);
   EXPECT_DOUBLE_EQ(out[0].pose.x, 10);
   EXPECT_DOUBLE_EQ(out[1].pose.x, 5);
@@ -341,8 +347,8 @@ TEST(ClusterAndRank, RanksByMatchesThenRms) {
 TEST(ClusterAndRank, MaxSolutionsKeepsTheBest) {
   RelocationConfig config;
   config.max_solutions = 2;
-  const auto out = cluster_and_rank({solution(0, 0, 0, 6, 0.0), solution(5, 0, 0, 8, 0.0), solution(10, 0, 0, 7, 0.0)},
-                                    config);
+  const auto out =
+      cluster_and_rank({solution(0, 0, 0, 6, 0.0), solution(5, 0, 0, 8, 0.0), solution(10, 0, 0, 7, 0.0)}, config);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].matches, 8);
   EXPECT_EQ(out[1].matches, 7);
@@ -379,7 +385,8 @@ void expect_delta_semantics(const DeltaRun& d, int trial) {
   EXPECT_GE(d.loose.solutions.size(), d.strict.solutions.size()) << "trial " << trial;
   EXPECT_EQ(d.strict.solutions[0].matches, d.loose.solutions[0].matches) << "trial " << trial;
   for (const Solution& s : d.strict.solutions) EXPECT_EQ(s.matches, d.strict.solutions[0].matches) << "trial " << trial;
-  for (const Solution& s : d.loose.solutions) EXPECT_GE(s.matches, d.loose.solutions[0].matches - 2) << "trial " << trial;
+  for (const Solution& s : d.loose.solutions)
+    EXPECT_GE(s.matches, d.loose.solutions[0].matches - 2) << "trial " << trial;
   for (const Solution& s : d.strict.solutions) EXPECT_TRUE(has_pose(d.loose, s.pose)) << "trial " << trial;
 }
 

@@ -5,13 +5,13 @@
 // sonars of a B21 ring exist. Floors are the measured values less a margin of one or two
 // scans or segments; a change to extraction, the pseudo-sonar or relocation that makes them
 // worse fails here.
-#include <gtest/gtest.h>
-
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "data/observations.h"
-#include "maps/feature_map.h"
 #include "evaluation/evaluate.h"
+#include "maps/feature_map.h"
 
 namespace echoloc {
 namespace {
@@ -24,7 +24,8 @@ struct Real {
 
 Real load(const std::string& name) {
   const std::string root = ECHOLOC_SOURCE_DIR;
-  Real r{read_map(root + "/maps/real/" + name + "_real.json"), read_log(root + "/data/real/" + name + "-sonar.json"), {}};
+  Real r{
+      read_map(root + "/maps/real/" + name + "_real.json"), read_log(root + "/data/real/" + name + "-sonar.json"), {}};
   r.config.min_range = r.log.min_range;
   r.config.max_range = r.log.max_range;
   return r;
@@ -57,12 +58,12 @@ EvaluationSummary run(const Real& r, int window, int stride) {
 
 struct Floor {
   const char* name;
-  double explained;                  // share of returns explained at the truth
-  int scan_stride;                   // single scans: every scan_stride-th frame
+  double explained;  // share of returns explained at the truth
+  int scan_stride;   // single scans: every scan_stride-th frame
   double scan_top3;
-  int window, window_stride;         // segments searched with every return
+  int window, window_stride;  // segments searched with every return
   double window_top1;
-  double window_median_error;        // metres, top-1 (0: not checked)
+  double window_median_error;  // metres, top-1 (0: not checked)
 };
 
 class RealRegression : public ::testing::TestWithParam<Floor> {};

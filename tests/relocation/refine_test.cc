@@ -1,13 +1,13 @@
 // Step 4 of Algorithm 1: the least-squares residuals (relocation/refine.h) and refine_pose.
 #include "relocation/refine.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "data/rings.h"
@@ -85,7 +85,7 @@ TEST(RangeCost, AutoDiffJacobianMatchesCentralDifferences) {
 TEST(BearingCost, ResidualsAreBearingErrorAndConeExcess) {
   const double beta = 50 * kDeg, sigma = 1 * kDeg, bearing_sigma = 3 * kDeg;
   const ResidualTarget wall = residual_target(Target::plane(V(0, 0), V(10, 0)), V(5, 5));  // theta_t = -90
-  const Echo e = echo_of({0.26, 0.0, 0.0}, 2.0);  // the forward sensor
+  const Echo e = echo_of({0.26, 0.0, 0.0}, 2.0);                                           // the forward sensor
   for (double off : {0.0, 10.0, -20.0, 30.0, -40.0}) {
     const double x[3] = {5.0, 5.0, -0.5 * kPi + off * kDeg};
     double r[2] = {0, 0};
@@ -180,9 +180,15 @@ TEST(RefinePose, RecoversTheTruthWhenEverySensorFacesItsTarget) {
       const V foot = w.translation() + range * u;
       switch (k % 4) {
         case 0:
-        case 2: targets.push_back(Target::plane(foot - 2.0 * d, foot + 2.0 * d, FreeSide::Left)); break;
-        case 1: targets.push_back(Target::corner(foot)); break;
-        case 3: targets.push_back(Target::cylinder(foot + 0.3 * u, 0.3)); break;
+        case 2:
+          targets.push_back(Target::plane(foot - 2.0 * d, foot + 2.0 * d, FreeSide::Left));
+          break;
+        case 1:
+          targets.push_back(Target::corner(foot));
+          break;
+        case 3:
+          targets.push_back(Target::cylinder(foot + 0.3 * u, 0.3));
+          break;
       }
       ASSERT_NEAR(target_geometry(w.translation(), targets.back()).range, range, 1e-9);
       matches.push_back({k, k, 0.0});

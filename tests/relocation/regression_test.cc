@@ -4,8 +4,8 @@
 // margin of about three scans out of sixty.
 #include <gtest/gtest.h>
 
-#include "maps/feature_map.h"
 #include "evaluation/evaluate.h"
+#include "maps/feature_map.h"
 #include "support/datasets.h"
 
 namespace echoloc {

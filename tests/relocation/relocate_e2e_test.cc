@@ -1,12 +1,12 @@
 // End to end: seeded random true poses in small maps, B21 scans simulated with 1 cm noise and
 // dropped returns, relocated from scratch; the top solution must be the truth.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "data/rings.h"
@@ -27,7 +27,8 @@ bool near_pose(const Pose2& a, const Pose2& b, double xy, double theta) {
 }
 
 // One scan as observations (sensor poses = the ring's mounting poses).
-std::vector<Observation> scan_observations(const std::vector<Pose2>& ring, const std::vector<std::optional<double>>& ranges) {
+std::vector<Observation> scan_observations(const std::vector<Pose2>& ring,
+                                           const std::vector<std::optional<double>>& ranges) {
   std::vector<Observation> obs;
   for (std::size_t i = 0; i < ring.size(); ++i)
     if (ranges[i]) obs.push_back({ring[i], *ranges[i], 0, static_cast<int>(i), 0.0});
@@ -64,8 +65,11 @@ Outcome run(const testing::TestScene& scene, int trials, unsigned seed, Pose2 (*
     out.top1 += top;
     out.any += any;
     if (!any && std::getenv("ECHOLOC_VERBOSE")) {
-      std::printf("miss truth %.2f %.2f %.1f  echoes %zu  sols %zu", truth.x, truth.y, truth.theta / kDeg, obs.size(), r.solutions.size());
-      if (!r.solutions.empty()) std::printf("  best %.2f %.2f %.1f K=%d", r.solutions[0].pose.x, r.solutions[0].pose.y, r.solutions[0].pose.theta / kDeg, r.solutions[0].matches);
+      std::printf("miss truth %.2f %.2f %.1f  echoes %zu  sols %zu", truth.x, truth.y, truth.theta / kDeg, obs.size(),
+                  r.solutions.size());
+      if (!r.solutions.empty())
+        std::printf("  best %.2f %.2f %.1f K=%d", r.solutions[0].pose.x, r.solutions[0].pose.y,
+                    r.solutions[0].pose.theta / kDeg, r.solutions[0].matches);
       std::printf("\n");
     }
   }
@@ -84,7 +88,9 @@ TEST(RelocateEndToEnd, CorridorWithDoorRecesses) {
 
 TEST(RelocateEndToEnd, RectangleReturnsTruthAndItsTwin) {
   const double w = 5.0, h = 3.5;
-  static const auto twin = [](const Pose2& p) { return Pose2{5.0 - p.x, 3.5 - p.y, wrap_angle(p.theta + std::numbers::pi)}; };
+  static const auto twin = [](const Pose2& p) {
+    return Pose2{5.0 - p.x, 3.5 - p.y, wrap_angle(p.theta + std::numbers::pi)};
+  };
   int both = 0;
   const Outcome o = run(testing::rectangle_room(w, h), 50, 13, +twin, &both);
   EXPECT_GE(both, 48) << "truth and twin both in " << both << "/" << o.trials << " (truth in " << o.any << ")";
@@ -122,7 +128,8 @@ TEST(RelocateEndToEnd, TheIndexBuiltInFullOrAsNeededGivesTheSameSolutions) {
   const std::vector<Pose2> ring = ring_b21();
   std::mt19937_64 rng(5);
   for (int t = 0; t < 10; ++t) {
-    const auto obs = scan_observations(ring, simulate_scan(s, ring, testing::random_pose(scene, rng), SimulatorConfig{}, rng));
+    const auto obs =
+        scan_observations(ring, simulate_scan(s, ring, testing::random_pose(scene, rng), SimulatorConfig{}, rng));
     const RelocationResult a = lazy.relocate(obs), b = eager.relocate(obs);
     ASSERT_EQ(a.solutions.size(), b.solutions.size());
     EXPECT_EQ(a.stats.pairings, b.stats.pairings);
@@ -280,7 +287,7 @@ TEST(RelocateEndToEnd, PairingReturnsByWhatTheyHeardFindsTheTruthWithFewerPairin
   }
   EXPECT_GE(full_right, trials - 1);
   EXPECT_GE(heard_right, full_right);
-  EXPECT_LE(swapped_right * 4, trials);  // measured: 1 of 12
+  EXPECT_LE(swapped_right * 4, trials);                                                            // measured: 1 of 12
   EXPECT_LT(heard_pairings * 3, full_pairings) << heard_pairings << " against " << full_pairings;  // 98 k against 376 k
   // One label per return, or none.
   Relocator::TreeOptions short_list;

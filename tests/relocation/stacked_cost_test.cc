@@ -3,14 +3,14 @@
 // PoseProblem, which solves stacked blocks with TinySolver, reaches Ceres's solution.
 #include "relocation/stacked_cost.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "relocation/align_refine.h"
 #include "support/jacobians.h"
@@ -81,7 +81,8 @@ TEST(StackedCost, HasTheCostAndGradientOfOneBlockPerTermWithTheLoss) {
       std::vector<double> gradient[2];
       for (int stacked = 0; stacked < 2; ++stacked) {
         const auto p = problem(ts, l.loss.get(), stacked == 1, pose);
-        ASSERT_TRUE(p->Evaluate(ceres::Problem::EvaluateOptions(), &cost[stacked], nullptr, &gradient[stacked], nullptr));
+        ASSERT_TRUE(
+            p->Evaluate(ceres::Problem::EvaluateOptions(), &cost[stacked], nullptr, &gradient[stacked], nullptr));
       }
       EXPECT_NEAR(cost[1], cost[0], 1e-12 * cost[0]) << l.name;
       for (int k = 0; k < 3; ++k)

@@ -3,11 +3,11 @@
 // Forty-frame windows carry hundreds of returns whose old frames hold odometry heading error,
 // so the sonar cones of all their matches often admit no common heading (Eq. 3.2): re-matching
 // after refinement must not then let the first few returns choose the heading.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "data/observations.h"
 #include "geometry/errors.h"
@@ -39,8 +39,8 @@ TEST(Verify, APoseNearTheTruthOfAFortyFrameWindowComesBackToIt) {
       EXPECT_LT(std::hypot(s.pose.x - truth.x, s.pose.y - truth.y), 0.05) << "window ending at " << last;
       EXPECT_LT(std::abs(wrap_angle(s.pose.theta - truth.theta)), 2.0 * kDeg) << "window ending at " << last;
       // The truth explains 77-88 % of a window's returns on the simulated drives.
-      EXPECT_GT(s.matches, 0.6 * double(obs.size())) << "window ending at " << last << ": " << s.matches << " of "
-                                                     << obs.size();
+      EXPECT_GT(s.matches, 0.6 * double(obs.size()))
+          << "window ending at " << last << ": " << s.matches << " of " << obs.size();
       ++windows;
     }
   }

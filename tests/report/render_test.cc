@@ -3,21 +3,22 @@
 // cylinder), returns as arcs at their range, matched returns linked to their feature, robot
 // marks with their ranks, the truth, a local map placed at its pose, readable marks on a 250 m
 // map; and `echoloc render` end to end.
-#include <gtest/gtest.h>
-#include <unistd.h>
+#include "report/render.h"
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <pugixml.hpp>
 #include <sstream>
 #include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <pugixml.hpp>
 
 #include "data/observations.h"
 #include "geometry/errors.h"
 #include "maps/feature_map.h"
-#include "report/render.h"
 #include "pipeline/result_json.h"
 #include "support/in_process.h"
 #include "support/scenes.h"
@@ -152,8 +153,8 @@ TEST(Render, LocalMapIsDrawnAtItsPose) {
   EXPECT_EQ(p.count(in_group("local", "rect", "corner")), 1);
   EXPECT_EQ(p.count(in_group("map", "line", "plane")), 4);
   const pugi::xml_node l = p.node(in_group("local", "line", "plane"));
-  EXPECT_NEAR(attr(l, "x1"), attr(l, "x2"), 0.05);     // vertical on the page
-  EXPECT_GT(attr(l, "y1"), attr(l, "y2") + 10.0);       // from (1, 1) up to (1, 2)
+  EXPECT_NEAR(attr(l, "x1"), attr(l, "x2"), 0.05);  // vertical on the page
+  EXPECT_GT(attr(l, "y1"), attr(l, "y2") + 10.0);   // from (1, 1) up to (1, 2)
 }
 
 TEST(Render, LargeMapsKeepMarksReadable) {
@@ -216,7 +217,8 @@ struct Cli {
 };
 
 std::string temp_file(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("echoloc-render-test-" + std::to_string(::getpid()) + "-" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("echoloc-render-test-" + std::to_string(::getpid()) + "-" + name))
+      .string();
 }
 
 TEST(RenderCommand, DrawsAResultReadBack) {
@@ -224,8 +226,8 @@ TEST(RenderCommand, DrawsAResultReadBack) {
   const std::string result_path = temp_file("result.json"), svg_path = temp_file("out.svg");
   std::ofstream(result_path) << result_json(0, 0, s.result, 1.0, s.map, s.obs).dump();
   Cli cli;
-  ASSERT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--result", result_path,
-                     "--out", svg_path}),
+  ASSERT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--result",
+                     result_path, "--out", svg_path}),
             0)
       << cli.err;
   std::ifstream in(svg_path);
@@ -237,17 +239,18 @@ TEST(RenderCommand, DrawsAResultReadBack) {
   EXPECT_EQ(p.count("//g[@class='truth']"), 1);
 
   // The result names frame 0: asking for frame 2 is a usage error.
-  EXPECT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--result", result_path,
-                     "--frame", "2", "--out", svg_path}),
+  EXPECT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--result",
+                     result_path, "--frame", "2", "--out", svg_path}),
             2);
   // A result matching a feature the map does not have: one line naming the result file.
   RelocationResult bad = s.result;
   bad.solutions[0].assignment[0].target = 99;
   std::ofstream(result_path) << result_json(0, 0, bad, 1.0, s.map, s.obs).dump();
-  EXPECT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--result", result_path,
-                     "--out", svg_path}),
+  EXPECT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--result",
+                     result_path, "--out", svg_path}),
             1);
-  EXPECT_EQ(cli.err, "echoloc: " + result_path + ": solution 0: matched 0: feature 99 is not in the map (8 features)\n");
+  EXPECT_EQ(cli.err,
+            "echoloc: " + result_path + ": solution 0: matched 0: feature 99 is not in the map (8 features)\n");
   std::filesystem::remove(result_path);
   std::filesystem::remove(svg_path);
 }
@@ -261,7 +264,7 @@ TEST(RenderCommand, RelocatesWhenGivenNoResult) {
   Parsed p;
   parse(cli.out, p);
   EXPECT_EQ(p.count(in_group("map", "line", "plane")), 4);
-  EXPECT_EQ(p.count("//g[@class='truth']"), 1);   // frame 2 has truth
+  EXPECT_EQ(p.count("//g[@class='truth']"), 1);  // frame 2 has truth
   EXPECT_EQ(p.count("//g[@class='solutions']"), 1);
   EXPECT_EQ(p.count("//g[@class='local']"), 1);
   EXPECT_EQ(cli.run({"render", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--out", "-"}), 2);

@@ -3,27 +3,28 @@
 // sortable (the inline script marks it ready), the expected rows, and a screenshot that is not
 // blank. Chromium (Debian package `chromium`, installed by scripts/setup.sh) must be present:
 // without it the test fails.
-#include <fcntl.h>
-#include <gtest/gtest.h>
-#include <png.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "report/report.h"
 
 #include <chrono>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <pugixml.hpp>
 #include <set>
+#include <signal.h>
+#include <spawn.h>
 #include <string>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
-#include "maps/feature_map.h"
+#include <gtest/gtest.h>
+#include <png.h>
+#include <pugixml.hpp>
+
 #include "evaluation/evaluate.h"
-#include "report/report.h"
+#include "maps/feature_map.h"
 
 extern char** environ;
 
@@ -156,14 +157,16 @@ TEST(Report, OpensInHeadlessChromium) {
   const Evaluated e;
   const fs::path dir = fs::temp_directory_path() / ("echoloc-report-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const fs::path page = dir / "report.html", shot = dir / "shot.png", dom = dir / "dom.html", log = dir / "chromium.log";
+  const fs::path page = dir / "report.html", shot = dir / "shot.png", dom = dir / "dom.html",
+                 log = dir / "chromium.log";
   std::ofstream(page) << html_report(e.map, e.log, e.outcomes, ReportConfig{});
 
   // One launch: the DOM after the scripts ran, the console on stderr, and a screenshot.
-  const int status = run({"chromium", "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-                          "--user-data-dir=" + (dir / "profile").string(), "--enable-logging=stderr", "--v=0",
-                          "--window-size=1000,1400", "--screenshot=" + shot.string(), "--dump-dom", "file://" + page.string()},
-                         dom, log, std::chrono::seconds(120));
+  const int status =
+      run({"chromium", "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+           "--user-data-dir=" + (dir / "profile").string(), "--enable-logging=stderr", "--v=0",
+           "--window-size=1000,1400", "--screenshot=" + shot.string(), "--dump-dom", "file://" + page.string()},
+          dom, log, std::chrono::seconds(120));
   const std::string console = read_text(log), after = read_text(dom);
   ASSERT_EQ(status, 0) << console;
   for (std::size_t at = console.find("CONSOLE"); at != std::string::npos; at = console.find("CONSOLE", at + 1))

@@ -1,10 +1,10 @@
 #include "support/bad_inputs.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "geometry/errors.h"
 

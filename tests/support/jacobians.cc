@@ -1,10 +1,10 @@
 #include "support/jacobians.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace echoloc::testing {
 

@@ -1,8 +1,8 @@
 #pragma once
 // Checks a Ceres cost function's Jacobian against central differences of its own residuals.
-#include <ceres/ceres.h>
-
 #include <string>
+
+#include <ceres/ceres.h>
 
 namespace echoloc::testing {
 

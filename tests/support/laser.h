@@ -11,9 +11,9 @@
 namespace echoloc::testing {
 
 struct LaserConfig {
-  int beams = 181;               // from -90 to +90 degrees, 1 degree apart
-  double max_range = 30.0;       // metres: no return reads as this
-  double sigma = 0.0;            // metres of Gaussian range noise
+  int beams = 181;          // from -90 to +90 degrees, 1 degree apart
+  double max_range = 30.0;  // metres: no return reads as this
+  double sigma = 0.0;       // metres of Gaussian range noise
 };
 
 // Distance along the ray from `origin` at `angle` to the nearest plane or cylinder of `world`,

@@ -22,9 +22,7 @@ TestScene finish(std::string name, std::vector<Feature> walls, std::vector<Featu
 }
 
 // Clockwise box: an obstacle whose free space is outside.
-std::vector<Feature> obstacle_box(V lo, V hi) {
-  return polygon_walls({lo, V(lo.x(), hi.y()), hi, V(hi.x(), lo.y())});
-}
+std::vector<Feature> obstacle_box(V lo, V hi) { return polygon_walls({lo, V(lo.x(), hi.y()), hi, V(hi.x(), lo.y())}); }
 
 }  // namespace
 
@@ -95,7 +93,8 @@ TestScene room_grid(int nx, int ny, double room, double door, double wall, unsig
   auto west = [&](int i, int j) { return L - w[i - 1][j] - door; };
   // The outer wall, counter-clockwise, with the walls between rooms meeting it as bumps.
   std::vector<V> outer{V(0, 0)};
-  for (int i = 1; i < nx; ++i) outer.insert(outer.end(), {V(i * L - h, 0), V(i * L - h, north(i, 0)), V(i * L + h, north(i, 0)), V(i * L + h, 0)});
+  for (int i = 1; i < nx; ++i)
+    outer.insert(outer.end(), {V(i * L - h, 0), V(i * L - h, north(i, 0)), V(i * L + h, north(i, 0)), V(i * L + h, 0)});
   outer.push_back(V(nx * L, 0));
   for (int j = 1; j < ny; ++j) {
     const double a = nx * L - west(nx, j);
@@ -107,15 +106,17 @@ TestScene room_grid(int nx, int ny, double room, double door, double wall, unsig
     outer.insert(outer.end(), {V(i * L + h, ny * L), V(i * L + h, a), V(i * L - h, a), V(i * L - h, ny * L)});
   }
   outer.push_back(V(0, ny * L));
-  for (int j = ny - 1; j >= 1; --j) outer.insert(outer.end(), {V(0, j * L + h), V(east(0, j), j * L + h), V(east(0, j), j * L - h), V(0, j * L - h)});
+  for (int j = ny - 1; j >= 1; --j)
+    outer.insert(outer.end(), {V(0, j * L + h), V(east(0, j), j * L + h), V(east(0, j), j * L - h), V(0, j * L - h)});
   std::vector<Feature> walls = polygon_walls(outer);
   std::vector<Eigen::AlignedBox2d> free;
   // A cross of walls at each inner junction: an obstacle (clockwise).
   for (int i = 1; i < nx; ++i)
     for (int j = 1; j < ny; ++j) {
       const double X = i * L, Y = j * L, e = east(i, j), n = north(i, j), wa = west(i, j), s = south(i, j);
-      std::vector<V> cross{V(X + e, Y - h), V(X + e, Y + h), V(X + h, Y + h), V(X + h, Y + n), V(X - h, Y + n), V(X - h, Y + h),
-                           V(X - wa, Y + h), V(X - wa, Y - h), V(X - h, Y - h), V(X - h, Y - s), V(X + h, Y - s), V(X + h, Y - h)};
+      std::vector<V> cross{V(X + e, Y - h), V(X + e, Y + h), V(X + h, Y + h),  V(X + h, Y + n),
+                           V(X - h, Y + n), V(X - h, Y + h), V(X - wa, Y + h), V(X - wa, Y - h),
+                           V(X - h, Y - h), V(X - h, Y - s), V(X + h, Y - s),  V(X + h, Y - h)};
       add(walls, polygon_walls(std::vector<V>(cross.rbegin(), cross.rend())));
     }
   for (int i = 0; i < nx; ++i)

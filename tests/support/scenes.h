@@ -1,9 +1,10 @@
 #pragma once
 // Small maps for tests and benchmarks, built from wall polygons with corners and edges derived
 // (maps/derive.h), and seeded random poses in their free space.
-#include <Eigen/Geometry>
 #include <random>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "geometry/pose2.h"
 #include "maps/feature_map.h"

@@ -1,19 +1,19 @@
 #include "support/subprocess.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fcntl.h>
-#include <gtest/gtest.h>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <thread>
+#include <gtest/gtest.h>
 
 extern char** environ;
 
@@ -53,11 +53,13 @@ class CaptureDir {
 std::ostream& operator<<(std::ostream& os, const ProcessOutcome& r) {
   os << "command: " << r.command << "\n";
   if (r.timed_out) os << "TIMED OUT\n";
-  if (r.exited) os << "exit status " << r.code << "\n";
-  else os << "killed by signal " << r.signal << "\n";
+  if (r.exited)
+    os << "exit status " << r.code << "\n";
+  else
+    os << "killed by signal " << r.signal << "\n";
   os << "wall " << r.wall_ms << " ms, max RSS " << r.max_rss_kb / 1024.0 << " MB\n";
-  return os << "stdout (" << r.out.size() << " bytes): " << r.out.substr(0, 2000) << "\nstderr ("
-            << r.err.size() << " bytes): " << r.err.substr(0, 2000) << "\n";
+  return os << "stdout (" << r.out.size() << " bytes): " << r.out.substr(0, 2000) << "\nstderr (" << r.err.size()
+            << " bytes): " << r.err.substr(0, 2000) << "\n";
 }
 
 ProcessOutcome run_process(const std::string& program, const std::vector<std::string>& args,

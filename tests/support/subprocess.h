@@ -17,7 +17,7 @@ struct ProcessOutcome {
   std::string out, err;  // out is empty when stdout went to a file
   long max_rss_kb = 0;   // the child's peak resident memory
   double wall_ms = 0.0;
-  std::string command;   // for messages
+  std::string command;  // for messages
 };
 
 std::ostream& operator<<(std::ostream& os, const ProcessOutcome& r);

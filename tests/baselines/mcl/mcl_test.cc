@@ -3,12 +3,12 @@
 // simulator's first echo, and the filter converging on a simulated drive.
 #include "baselines/mcl/mcl.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "data/rings.h"
 #include "data/simulator.h"
@@ -83,7 +83,8 @@ TEST(MclBeamModel, IntegratesToOneAndPeaksAtTheExpectedRange) {
   BeamModel m;
   m.min_range = 0.15;
   m.max_range = 10.0;
-  for (std::optional<double> expected : {std::optional<double>(3.0), std::optional<double>(9.95), std::optional<double>()}) {
+  for (std::optional<double> expected :
+       {std::optional<double>(3.0), std::optional<double>(9.95), std::optional<double>()}) {
     double total = beam_likelihood(std::nullopt, expected, m);
     const int steps = 200000;
     const double dz = (m.max_range - m.min_range) / steps;
@@ -164,7 +165,8 @@ TEST(MclMap, PerTypeConesPickTheNearestVisibleTargetOfEachCone) {
     const Pose2 p = testing::random_pose(scene, rng, 0.05);
     const V centre = origin + c.cell * (((p.translation() - origin) / c.cell).array().floor() + 0.5).matrix();
     const double bin = 2.0 * std::numbers::pi / c.heading_bins;
-    const Pose2 sensor{centre.x(), centre.y(), -std::numbers::pi + (std::floor((p.theta + std::numbers::pi) / bin) + 0.5) * bin};
+    const Pose2 sensor{centre.x(), centre.y(),
+                       -std::numbers::pi + (std::floor((p.theta + std::numbers::pi) / bin) + 0.5) * bin};
     std::optional<double> nearest;
     for (int t = 0; t < static_cast<int>(table.scene().targets().size()); ++t) {
       const SonarModel model{c.cone(table.scene().targets()[t].type), c.min_range, c.max_range};
@@ -184,8 +186,10 @@ TEST(MclMap, PerTypeConesPickTheNearestVisibleTargetOfEachCone) {
 // Walls that do not close (a map extracted from scans): the free space is the cells clear of
 // them and near one, and the table answers there.
 TEST(MclMap, OpenWallsLeaveTheCellsClearOfThemFree) {
-  FeatureMap open{"open", {{Target::plane(V(0, 0), V(6, 0)), {}}, {Target::plane(V(0, 2), V(6, 2)), {}},
-                           {Target::plane(V(0, -6), V(6, -6)), {}}}};
+  FeatureMap open{"open",
+                  {{Target::plane(V(0, 0), V(6, 0)), {}},
+                   {Target::plane(V(0, 2), V(6, 2)), {}},
+                   {Target::plane(V(0, -6), V(6, -6)), {}}}};
   MclMapConfig c;
   c.min_range = 0.15;
   const MclMap table(open, c);
