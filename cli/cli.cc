@@ -1,5 +1,6 @@
 #include "cli/cli.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -175,6 +176,7 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
 }
 
 int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
+  if (std::find(args.begin(), args.end(), "--track") != args.end()) return evaluate_track(args, ctx);
   RelocationOptions ro;
   EvaluationConfig ec;
   double success_theta_deg = ec.success_theta * 180.0 / std::numbers::pi;
@@ -267,6 +269,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
       {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
       {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
+      {"track", {track_command, "relocate a whole log: every frame's pose and how sure it is"}},
   };
   return c;
 }

@@ -33,5 +33,7 @@ int local_map(const std::vector<std::string>& args, Context& ctx);
 int render(const std::vector<std::string>& args, Context& ctx);
 int map_extract(const std::vector<std::string>& args, Context& ctx);     // echoloc map extract
 int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
+int track_command(const std::vector<std::string>& args, Context& ctx);   // echoloc track
+int evaluate_track(const std::vector<std::string>& args, Context& ctx);  // echoloc evaluate --track
 
 }  // namespace echoloc

@@ -1,0 +1,161 @@
+// echoloc track: a whole log relocated, one JSON line per frame (../FORMATS.md, Track), and
+// echoloc evaluate --track: the tracked drive scored against the log's truth.
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "cli/options.h"
+#include "cli/progress.h"
+#include "evaluation/track_score.h"
+#include "geometry/errors.h"
+#include "maps/feature_map.h"
+#include "pipeline/track.h"
+
+namespace echoloc {
+namespace po = boost::program_options;
+namespace {
+
+// The tracker's options, degrees on the command line.
+class TrackOptions {
+ public:
+  po::options_description describe() {
+    po::options_description d("Tracking options (docs/track.md)");
+    // clang-format off
+    d.add_options()
+        ("frames", po::value<std::string>(), "A:B: track frames A..B only (default: the whole log)")
+        ("seed-window", po::value(&c_.window)->default_value(c_.window), "frames of the segments whose relocation seeds hypotheses")
+        ("lock-margin", po::value(&c_.lock_margin)->default_value(c_.lock_margin), "nats: the best hypothesis must lead every rival by this to lock");
+    // clang-format on
+    return d;
+  }
+  TrackConfig config() const { return c_; }
+
+ private:
+  TrackConfig c_;
+};
+
+struct Tracked {
+  FeatureMap map;
+  SonarLog log;
+  TrackResult result;
+  double cpu_ms = 0;
+};
+
+Tracked run_track(const po::variables_map& vm, const RelocationOptions& ro, const TrackOptions& to, Context& ctx,
+                  const std::string& label) {
+  Tracked t;
+  const std::string log_path = required(vm, "log");
+  t.map = read_map(required(vm, "map"));
+  t.log = read_log(log_path);
+  if (t.log.frames.empty()) throw InputError(log_path + ": the log has no frames");
+  int first = 0, last = static_cast<int>(t.log.frames.size()) - 1;
+  if (vm.count("frames")) {
+    const FrameRange r = parse_frames(vm["frames"].as<std::string>());
+    if (r.last > last)
+      throw UsageError("--frames " + vm["frames"].as<std::string>() + " exceeds the log's " + std::to_string(last + 1) +
+                       " frames");
+    first = r.first;
+    last = r.last;
+  }
+  const SegmentRelocator relocator(t.map, ro.config(vm, t.log), ro.segment());
+  Progress progress(ctx.err, label, verbosity(vm), is_terminal(ctx.err));
+  const std::clock_t c0 = std::clock();
+  t.result = track(relocator, t.log, first, last, to.config(), [&](int done, int total) {
+    progress.step(done, total, "frame " + std::to_string(first + done - 1));
+  });
+  t.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  progress.finish();
+  return t;
+}
+
+nlohmann::json frame_json(const TrackFrame& f) {
+  nlohmann::json j = {{"frame", f.frame}, {"t", f.t}, {"status", to_string(f.status)}};
+  if (f.pose) {
+    j["x"] = f.pose->x;
+    j["y"] = f.pose->y;
+    j["theta"] = f.pose->theta;
+  }
+  if (f.sigma) j["sigma"] = {f.sigma->x(), f.sigma->y(), f.sigma->z()};
+  j["hypotheses"] = f.hypotheses;
+  return j;
+}
+
+}  // namespace
+
+int track_command(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  TrackOptions to;
+  po::options_description desc("echoloc track");
+  // clang-format off
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
+      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+  // clang-format on
+  desc.add(to.describe());
+  desc.add(progress_options());
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc track --map M --log L [--out F] [options]", desc, args, vm, ctx)) return 0;
+  const std::string out_path = vm["out"].as<std::string>();
+  const Tracked t = run_track(vm, ro, to, ctx, "track");
+  std::ofstream file;
+  if (out_path != "-") {
+    file.open(out_path + ".part");
+    if (!file) throw InputError(out_path + ": cannot open for writing");
+  }
+  std::ostream& out = out_path == "-" ? ctx.out : file;
+  for (const TrackFrame& f : t.result.frames) out << frame_json(f).dump() << "\n";
+  out.flush();
+  if (!out) throw InputError(out_path + ": write failed");
+  if (out_path != "-") {
+    file.close();
+    if (std::rename((out_path + ".part").c_str(), out_path.c_str()) != 0) throw InputError(out_path + ": cannot write");
+  }
+  return 0;
+}
+
+int evaluate_track(const std::vector<std::string>& args, Context& ctx) {
+  RelocationOptions ro;
+  TrackOptions to;
+  po::options_description desc("echoloc evaluate --track");
+  // clang-format off
+  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
+      ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
+      ("track", po::bool_switch(), "score a tracked drive (echoloc track) instead of segments")
+      ("json", po::bool_switch(), "print the figures as JSON instead of a table");
+  // clang-format on
+  desc.add(to.describe());
+  desc.add(progress_options());
+  desc.add(ro.describe());
+  po::variables_map vm;
+  if (!parse("echoloc evaluate --track --map M --log L [--frames A:B] [--json] [options]", desc, args, vm, ctx))
+    return 0;
+  const Tracked t = run_track(vm, ro, to, ctx, "evaluate --track");
+  const TrackScore s = [&] {
+    try {
+      return score_track(t.result, t.log, t.cpu_ms);
+    } catch (const InputError& e) {
+      throw InputError(required(vm, "log") + ": " + e.what());
+    }
+  }();
+  if (vm["json"].as<bool>()) {
+    nlohmann::json j = track_json(s);
+    j["map"] = required(vm, "map");
+    j["log"] = required(vm, "log");
+    j["method"] = "track";
+    ctx.out << j.dump() << "\n";
+  } else {
+    ctx.out << track_table(required(vm, "map") + " / " + required(vm, "log") + "  (whole drive, tracked)", s);
+  }
+  if (!ctx.out.flush()) throw InputError("-: write failed");
+  return 0;
+}
+
+}  // namespace echoloc

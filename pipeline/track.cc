@@ -1,0 +1,344 @@
+#include "pipeline/track.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <deque>
+#include <limits>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "data/observations.h"
+#include "geometry/errors.h"
+
+namespace echoloc {
+namespace {
+
+// One frame of a hypothesis's history: its belief before and after the frame's returns.
+struct Step {
+  int frame;
+  PoseBelief prior, posterior;
+};
+
+struct Hypothesis {
+  int id = 0;
+  double score = 0;        // log-likelihood of the frames it was carried through (plus its birth)
+  double travelled = 0;    // metres of odometry since its birth
+  std::deque<double> fit;  // its last fit_frames frames' log-likelihood over "all clutter"
+  std::vector<Step> history;
+  const PoseBelief& belief() const { return history.back().posterior; }
+  double recent_fit() const {
+    double s = 0;
+    for (double f : fit) s += f;
+    return s;
+  }
+};
+
+Pose2 odometry_step(const SonarLog& log, int from, int to) {
+  return log.frames[from].odom.inverse().compose(log.frames[to].odom);
+}
+
+// Frame k's ranges, NaN where a sensor heard nothing.
+FrameReturns returns_of(const SonarLog& log, int k, std::vector<double>& ranges) {
+  const Frame& f = log.frames[k];
+  ranges.assign(f.ranges.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < f.ranges.size(); ++i)
+    if (f.ranges[i]) ranges[i] = *f.ranges[i];
+  return {log.sensors, ranges};
+}
+
+bool same_place(const Pose2& a, const Pose2& b, const TrackConfig& c) {
+  return std::hypot(a.x - b.x, a.y - b.y) <= c.merge_xy && std::abs(wrap_angle(a.theta - b.theta)) <= c.merge_theta;
+}
+
+double cpu_ms() { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+void push_fit(std::deque<double>& fit, double value, int frames) {
+  fit.push_back(value);
+  while (static_cast<int>(fit.size()) > frames) fit.pop_front();
+}
+
+// The two-filter (Rauch-Tung-Striebel) smoother over one hypothesis's history, frames up to
+// `last`: x_s(j) = x_f(j) + C (x_s(j+1) - x_p(j+1)), C = P_f(j) F^T P_p(j+1)^-1,
+// P_s(j) = P_f(j) + C (P_s(j+1) - P_p(j+1)) C^T, F the motion's Jacobian at x_f(j).
+std::vector<std::pair<int, PoseBelief>> smoothed(const SonarLog& log, const std::vector<Step>& history, int last) {
+  std::vector<std::pair<int, PoseBelief>> out;
+  int end = 0;
+  while (end < static_cast<int>(history.size()) && history[end].frame <= last) ++end;
+  if (end == 0) return out;
+  out.resize(end);
+  out[end - 1] = {history[end - 1].frame, history[end - 1].posterior};
+  for (int j = end - 2; j >= 0; --j) {
+    const PoseBelief& f = history[j].posterior;
+    const PoseBelief& p = history[j + 1].prior;
+    const PoseBelief& s = out[j + 1].second;
+    const Pose2 delta = odometry_step(log, history[j].frame, history[j + 1].frame);
+    const double c = std::cos(f.pose.theta), sn = std::sin(f.pose.theta);
+    Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+    F(0, 2) = -(sn * delta.x + c * delta.y);
+    F(1, 2) = c * delta.x - sn * delta.y;
+    const Eigen::Matrix3d C = f.cov * F.transpose() * p.cov.inverse();
+    const Eigen::Vector3d d(s.pose.x - p.pose.x, s.pose.y - p.pose.y, wrap_angle(s.pose.theta - p.pose.theta));
+    const Eigen::Vector3d dx = C * d;
+    PoseBelief b;
+    b.pose = {f.pose.x + dx.x(), f.pose.y + dx.y(), wrap_angle(f.pose.theta + dx.z())};
+    b.cov = f.cov + C * (s.cov - p.cov) * C.transpose();
+    b.cov = 0.5 * (b.cov + b.cov.transpose());
+    if (!b.pose.finite() || !b.cov.allFinite()) b = f;
+    out[j] = {history[j].frame, b};
+  }
+  return out;
+}
+
+class Tracker {
+ public:
+  Tracker(const SegmentRelocator& relocator, const SonarLog& log, int first, int last, const TrackConfig& config)
+      : relocator_(relocator), log_(log), first_(first), last_(last), config_(config) {
+    config_.beam.min_range = log.min_range;
+    config_.beam.max_range = log.max_range;
+    config_.validate();
+  }
+
+  TrackResult run(const TrackObserver& observer) {
+    const int n = last_ - first_ + 1;
+    status_.assign(n, TrackStatus::Lost);
+    best_.assign(n, std::nullopt);
+    count_.assign(n, 0);
+    locked_by_.assign(n, -1);
+    double since_seed = std::numeric_limits<double>::infinity();
+    for (int k = first_; k <= last_; ++k) {
+      const double step = k > first_ ? advance(k) : 0.0;
+      since_seed += step;
+      const bool locked_before = k > first_ && status_[k - 1 - first_] == TrackStatus::Locked;
+      if (!locked_before && (alive_.empty() || since_seed >= config_.seed_every)) {
+        if (seed(k)) since_seed = 0.0;
+      }
+      decide(k, locked_before);
+      if (observer) observer(k - first_ + 1, n);
+    }
+    return smooth();
+  }
+
+ private:
+  // Moves every live hypothesis to frame k and lets frame k's returns score and update it.
+  double advance(int k) {
+    const Pose2 delta = odometry_step(log_, k - 1, k);
+    const double d = std::hypot(delta.x, delta.y);
+    std::vector<double> ranges;
+    const FrameReturns frame = returns_of(log_, k, ranges);
+    for (int id : alive_) {
+      Hypothesis& h = pool_[id];
+      const PoseBelief prior = predict(h.belief(), delta, config_.odometry);
+      const FrameUpdate u = update(relocator_.relocator().scene(), prior, frame, config_.beam);
+      ++stats_.updates;
+      h.score += u.log_likelihood;
+      h.travelled += d;
+      if (u.returns > 0 || u.log_likelihood != 0.0) push_fit(h.fit, u.log_likelihood - u.log_null, config_.fit_frames);
+      h.history.push_back({k, prior, u.posterior});
+    }
+    // Merge hypotheses that agree (the better keeps its history), drop the inconsistent and
+    // those far behind, keep the strongest few.
+    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
+    std::vector<int> kept;
+    for (int id : alive_) {
+      const Hypothesis& h = pool_[id];
+      if (h.recent_fit() < -config_.fit_margin) continue;
+      if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
+      if (std::any_of(kept.begin(), kept.end(),
+                      [&](int o) { return same_place(pool_[o].belief().pose, h.belief().pose, config_); }))
+        continue;
+      if (static_cast<int>(kept.size()) < config_.max_hypotheses) kept.push_back(id);
+    }
+    alive_ = std::move(kept);
+    return d;
+  }
+
+  // Hypotheses from the search over the segment ending at frame k. False if too few frames.
+  bool seed(int k) {
+    const int from = std::max(first_, k - config_.window + 1);
+    if (k - from + 1 < std::min(config_.window, 2) && k < last_) return false;
+    const std::vector<Observation> obs = observations(log_, from, k);
+    const double t0 = cpu_ms();
+    const RelocationResult r = relocator_.relocate(obs);
+    stats_.search_cpu_ms += cpu_ms() - t0;
+    ++stats_.searches;
+    const double best = alive_.empty() ? 0.0 : pool_[alive_.front()].score;
+    int taken = 0;
+    for (const Solution& s : r.solutions) {
+      if (taken == config_.seed_solutions) break;
+      if (std::any_of(alive_.begin(), alive_.end(),
+                      [&](int o) { return same_place(pool_[o].belief().pose, s.pose, config_); }))
+        continue;
+      Hypothesis h;
+      h.id = static_cast<int>(pool_.size());
+      h.score = alive_.empty() ? 0.0 : best - config_.birth_penalty;
+      PoseBelief b;
+      b.pose = s.pose;
+      b.cov = config_.seed_sigma.cwiseProduct(config_.seed_sigma).asDiagonal();
+      h.history.push_back({k, b, b});
+      pool_.push_back(std::move(h));
+      alive_.push_back(pool_.back().id);
+      ++taken;
+    }
+    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
+    if (static_cast<int>(alive_.size()) > config_.max_hypotheses) alive_.resize(config_.max_hypotheses);
+    return true;
+  }
+
+  // Frame k's forward status: locked when the best leads every rival by the margin (a lock
+  // holds down to unlock_margin) and has been carried far enough to have met the evidence.
+  void decide(int k, bool locked_before) {
+    const int i = k - first_;
+    count_[i] = static_cast<int>(alive_.size());
+    if (alive_.empty()) {
+      status_[i] = TrackStatus::Lost;
+      return;
+    }
+    const Hypothesis& b = pool_[alive_.front()];
+    best_[i] = b.belief();
+    const double rival = alive_.size() > 1 ? pool_[alive_[1]].score : -std::numeric_limits<double>::infinity();
+    const bool was_this = locked_before && locked_by_[i - 1] == b.id;
+    const double margin = was_this ? config_.unlock_margin : config_.lock_margin;
+    const bool locks = b.score - rival >= margin && (was_this || b.travelled >= config_.lock_travel);
+    status_[i] = locks ? TrackStatus::Locked : TrackStatus::Ambiguous;
+    if (locks) {
+      locked_by_[i] = b.id;
+      if (stats_.online_first_lock < 0) stats_.online_first_lock = k;
+    }
+  }
+
+  // The locked hypothesis of the stretch ending at frame `end`, tracked back before its birth
+  // from its smoothed belief there, as far as it explains the returns.
+  std::vector<std::pair<int, PoseBelief>> back_from(PoseBelief belief, int born) {
+    std::vector<std::pair<int, PoseBelief>> out;
+    std::deque<double> fit;
+    std::vector<double> ranges;
+    for (int j = born - 1; j >= first_; --j) {
+      const PoseBelief prior = predict(belief, odometry_step(log_, j + 1, j), config_.odometry);
+      const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
+      ++stats_.updates;
+      if (u.returns > 0 || u.log_likelihood != 0.0) push_fit(fit, u.log_likelihood - u.log_null, config_.fit_frames);
+      double f = 0;
+      for (double v : fit) f += v;
+      if (f < -config_.fit_margin) break;
+      belief = u.posterior;
+      out.push_back({j, belief});
+    }
+    return out;
+  }
+
+  TrackResult smooth() {
+    const int n = last_ - first_ + 1;
+    // Every stretch of frames locked by one hypothesis gives that hypothesis's smoothed
+    // trajectory, from before its birth (tracked back) to the stretch's end.
+    struct Estimate {
+      int source;
+      PoseBelief belief;
+    };
+    std::vector<std::vector<Estimate>> estimates(n);
+    int sources = 0;
+    for (int i = 0; i < n;) {
+      if (status_[i] != TrackStatus::Locked) {
+        ++i;
+        continue;
+      }
+      int end = i;
+      while (end + 1 < n && status_[end + 1] == TrackStatus::Locked && locked_by_[end + 1] == locked_by_[i]) ++end;
+      const Hypothesis& h = pool_[locked_by_[i]];
+      const auto own = smoothed(log_, h.history, first_ + end);
+      for (const auto& [frame, b] : own) estimates[frame - first_].push_back({sources, b});
+      if (!own.empty())
+        for (const auto& [frame, b] : back_from(own.front().second, own.front().first))
+          estimates[frame - first_].push_back({sources, b});
+      ++sources;
+      i = end + 1;
+    }
+    TrackResult result;
+    result.stats = stats_;
+    result.frames.resize(n);
+    for (int i = 0; i < n; ++i) {
+      TrackFrame& f = result.frames[i];
+      f.frame = first_ + i;
+      f.t = log_.frames[first_ + i].t;
+      f.hypotheses = count_[i];
+      const std::vector<Estimate>& e = estimates[i];
+      if (e.empty()) {
+        f.status = status_[i] == TrackStatus::Locked ? TrackStatus::Ambiguous : status_[i];
+        if (best_[i]) f.pose = best_[i]->pose;
+        continue;
+      }
+      // The stretch nearest after (or around) the frame speaks for it; every other lock that
+      // reaches it must agree.
+      const Estimate& chosen = *std::min_element(
+          e.begin(), e.end(), [](const Estimate& a, const Estimate& b) { return a.source < b.source; });
+      const bool agree = std::all_of(e.begin(), e.end(), [&](const Estimate& o) {
+        return same_place(o.belief.pose, chosen.belief.pose, config_);
+      });
+      f.pose = chosen.belief.pose;
+      if (agree) {
+        f.status = TrackStatus::Locked;
+        f.sigma = chosen.belief.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+        f.hypotheses = std::max(1, status_[i] == TrackStatus::Locked ? count_[i] : 1);
+      } else {
+        f.status = TrackStatus::Ambiguous;
+        f.hypotheses = std::max<int>(count_[i], static_cast<int>(e.size()));
+      }
+    }
+    return result;
+  }
+
+  const SegmentRelocator& relocator_;
+  const SonarLog& log_;
+  const int first_, last_;
+  TrackConfig config_;
+  std::vector<Hypothesis> pool_;  // every hypothesis ever made, by id
+  std::vector<int> alive_;        // the live ones, best first
+  std::vector<TrackStatus> status_;
+  std::vector<std::optional<PoseBelief>> best_;
+  std::vector<int> count_;
+  std::vector<int> locked_by_;  // the hypothesis holding the lock, where forward-locked
+  TrackStats stats_;
+};
+
+}  // namespace
+
+const char* to_string(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::Locked:
+      return "locked";
+    case TrackStatus::Ambiguous:
+      return "ambiguous";
+    case TrackStatus::Lost:
+      return "lost";
+  }
+  return "lost";
+}
+
+void TrackConfig::validate() const {
+  beam.validate();
+  if (window < 1) throw ConfigError("track: window must be at least 1 frame");
+  if (!(seed_every > 0.0)) throw ConfigError("track: seed_every must be > 0 metres");
+  if (seed_solutions < 1) throw ConfigError("track: seed_solutions must be at least 1");
+  if (!(seed_sigma.minCoeff() > 0.0) || !seed_sigma.allFinite()) throw ConfigError("track: seed_sigma must be > 0");
+  if (!(lock_margin > 0.0 && unlock_margin > 0.0 && unlock_margin <= lock_margin))
+    throw ConfigError("track: margins must satisfy 0 < unlock_margin <= lock_margin");
+  if (!(birth_penalty >= 0.0) || !(prune_margin > lock_margin))
+    throw ConfigError("track: birth_penalty must be >= 0 and prune_margin > lock_margin");
+  if (!(lock_travel >= 0.0) || !(fit_margin > 0.0) || fit_frames < 1)
+    throw ConfigError("track: lock_travel >= 0, fit_margin > 0 and fit_frames >= 1 are needed");
+  if (!(merge_xy > 0.0 && merge_theta > 0.0)) throw ConfigError("track: merge tolerances must be > 0");
+  if (max_hypotheses < 1) throw ConfigError("track: max_hypotheses must be at least 1");
+}
+
+TrackResult track(const SegmentRelocator& relocator, const SonarLog& log, int first, int last,
+                  const TrackConfig& config, const TrackObserver& observer) {
+  if (log.frames.empty()) throw InputError("the log has no frames");
+  if (first < 0 || last >= static_cast<int>(log.frames.size()) || first > last)
+    throw InputError("frames " + std::to_string(first) + ":" + std::to_string(last) +
+                     " are not in the log (0:" + std::to_string(log.frames.size() - 1) + ")");
+  Tracker tracker(relocator, log, first, last, config);
+  return tracker.run(observer);
+}
+
+}  // namespace echoloc

@@ -1,0 +1,96 @@
+#pragma once
+// Whole-drive relocation: many hypotheses carried along the odometry, offline.
+//
+//   for each frame k:
+//     hypotheses = predict(hypotheses, odometry k-1 -> k)     // relocation/tracking.h
+//     for each hypothesis h:                                  // steps 3-4 around h's pose:
+//       h.score += update(h, returns of k).log_likelihood     //   match, score, refine
+//     merge(hypotheses); prune(hypotheses)                    // agreeing ones merge; weak and
+//                                                             //   inconsistent ones go
+//     if not locked and (none left or seed_every metres since the last search):
+//       hypotheses += segment_relocation(frames k-W+1..k)     // the search: pipeline/segment_relocation.h
+//     status k = locked     if the best leads every rival by lock_margin and explains its frames
+//                ambiguous  if hypotheses remain
+//                lost       otherwise
+//   smooth: from every stretch of locked frames, the locked hypothesis is tracked back along
+//   the odometry (the same update, frames in reverse) as far as it explains the returns; each
+//   frame takes the forward and backward estimates fused (a two-filter smoother), locked where
+//   all the locks that reach it agree, ambiguous where they do not.
+//
+// A hypothesis's score is its log-likelihood (the beam model of relocation/tracking.h) summed
+// over the frames it was carried through; one born later starts birth_penalty below the best,
+// so it must out-explain the incumbent by that much before it leads. Scores differ only by the
+// returns the hypotheses explain differently, so a look-alike place falls behind at the first
+// door, corner or pillar the right place explains and it does not. The thresholds and the
+// measurements that set them: docs/track.md.
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "data/odometry.h"
+#include "data/sonar_log.h"
+#include "pipeline/segment_relocation.h"
+#include "relocation/tracking.h"
+
+namespace echoloc {
+
+struct TrackConfig {
+  BeamModel beam;                             // the sonar (range limits from the log)
+  OdometryConfig odometry;                    // how the log's odometry drifts (data/odometry.h defaults)
+  int window = 10;                            // frames of the segments whose relocation seeds hypotheses
+  double seed_every = 5.0;                    // metres driven between seeding searches while not locked
+  int seed_solutions = 8;                     // hypotheses taken from one search (its best first)
+  Eigen::Vector3d seed_sigma{0.5, 0.5, 0.1};  // a seeded pose's 1-sigma (m, m, rad): segment poses are
+                                              // compromises over their odometry
+  double lock_margin = 12.0;                  // nats: the best must lead every rival by this to lock
+  double unlock_margin = 6.0;                 // nats: a lock holds while the lead stays above this
+  double birth_penalty = 6.0;                 // nats: a hypothesis born later starts this far below the best
+  double prune_margin = 25.0;                 // nats: hypotheses this far behind the best are dropped
+  double lock_travel = 8.0;                   // metres a hypothesis must have been carried before it can lock
+  double fit_margin = 8.0;                    // nats: a hypothesis explaining its last fit_frames frames this
+  int fit_frames = 6;                         //   much worse than "all clutter" is dropped (kidnap, divergence)
+  double merge_xy = 0.5;                      // metres and radians: hypotheses closer than both merge
+  double merge_theta = 0.15;
+  int max_hypotheses = 24;  // the weakest beyond these are dropped
+
+  // Throws ConfigError naming the field if a value is outside its domain.
+  void validate() const;
+};
+
+enum class TrackStatus { Locked, Ambiguous, Lost };
+const char* to_string(TrackStatus s);
+
+// One frame of a tracked drive (../FORMATS.md, Track).
+struct TrackFrame {
+  int frame = 0;
+  double t = 0;
+  TrackStatus status = TrackStatus::Lost;
+  std::optional<Pose2> pose;             // none when lost
+  std::optional<Eigen::Vector3d> sigma;  // 1-sigma of x, y, theta for locked frames
+  int hypotheses = 0;                    // places still considered at that frame
+};
+
+struct TrackStats {
+  int searches = 0;            // seeding segment relocations
+  double search_cpu_ms = 0;    // their CPU time (the process's, all threads)
+  int online_first_lock = -1;  // the first frame the forward pass locked (-1: never)
+  long long updates = 0;       // hypothesis-frame updates, forward and backward
+};
+
+struct TrackResult {
+  std::vector<TrackFrame> frames;  // first..last, in order
+  TrackStats stats;
+};
+
+// Called after each forward frame: frames done and in all (progress reports).
+using TrackObserver = std::function<void(int done, int total)>;
+
+// Tracks frames first..last of the log (range limits of the config's beam model replaced by
+// the log's). The relocator seeds hypotheses; its map is the one tracked against. Throws
+// InputError for a bad frame range, ConfigError for a bad config.
+TrackResult track(const SegmentRelocator& relocator, const SonarLog& log, int first, int last,
+                  const TrackConfig& config, const TrackObserver& observer = {});
+
+}  // namespace echoloc
