@@ -6,6 +6,8 @@
 #include <deque>
 #include <limits>
 #include <string>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/Dense>
 
@@ -25,6 +27,7 @@ struct Hypothesis {
   int id = 0;
   double score = 0;        // log-likelihood of the frames it was carried through (plus its birth)
   double travelled = 0;    // metres of odometry since its birth
+  int confirmed = 0;       // later searches that found it again
   std::deque<double> fit;  // its last fit_frames frames' log-likelihood over "all clutter"
   std::vector<Step> history;
   const PoseBelief& belief() const { return history.back().posterior; }
@@ -106,13 +109,13 @@ class Tracker {
     best_.assign(n, std::nullopt);
     count_.assign(n, 0);
     locked_by_.assign(n, -1);
-    double since_seed = std::numeric_limits<double>::infinity();
     for (int k = first_; k <= last_; ++k) {
-      const double step = k > first_ ? advance(k) : 0.0;
-      since_seed += step;
+      if (k > first_) advance(k);
       const bool locked_before = k > first_ && status_[k - 1 - first_] == TrackStatus::Locked;
-      if (!locked_before && (alive_.empty() || since_seed >= config_.seed_every)) {
-        if (seed(k)) since_seed = 0.0;
+      // Seeds come from segments that do not overlap: each search sees returns the last did not.
+      const bool fits = !alive_.empty() && pool_[alive_.front()].recent_fit() >= -config_.fit_margin;
+      if (!locked_before && (!fits || k - last_seed_ >= config_.window)) {
+        if (seed(k)) last_seed_ = k;
       }
       decide(k, locked_before);
       if (observer) observer(k - first_ + 1, n);
@@ -143,7 +146,16 @@ class Tracker {
     std::vector<int> kept;
     for (int id : alive_) {
       const Hypothesis& h = pool_[id];
-      if (h.recent_fit() < -config_.fit_margin) continue;
+      if (debug_ && !log_.frames[k].truth) {}
+      if (debug_) {
+        const Pose2& t = *log_.frames[k].truth;
+        const double e = std::hypot(h.belief().pose.x - t.x, h.belief().pose.y - t.y);
+        if (e < 1.0) std::fprintf(stderr, "k=%d true hyp %d score %.1f (best %.1f) fit %.1f alive %zu\n", k, id, h.score, pool_[alive_.front()].score, h.recent_fit(), alive_.size());
+      }
+      if (h.recent_fit() < -2.0 * config_.fit_margin) {
+        if (debug_) std::fprintf(stderr, "k=%d drop %d (fit %.1f)\n", k, id, h.recent_fit());
+        continue;
+      }
       if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
       if (std::any_of(kept.begin(), kept.end(),
                       [&](int o) { return same_place(pool_[o].belief().pose, h.belief().pose, config_); }))
@@ -167,9 +179,12 @@ class Tracker {
     int taken = 0;
     for (const Solution& s : r.solutions) {
       if (taken == config_.seed_solutions) break;
-      if (std::any_of(alive_.begin(), alive_.end(),
-                      [&](int o) { return same_place(pool_[o].belief().pose, s.pose, config_); }))
+      const auto known = std::find_if(alive_.begin(), alive_.end(),
+                                      [&](int o) { return same_place(pool_[o].belief().pose, s.pose, config_); });
+      if (known != alive_.end()) {
+        ++pool_[*known].confirmed;  // an independent segment found it again
         continue;
+      }
       Hypothesis h;
       h.id = static_cast<int>(pool_.size());
       h.score = alive_.empty() ? 0.0 : best - config_.birth_penalty;
@@ -200,7 +215,8 @@ class Tracker {
     const double rival = alive_.size() > 1 ? pool_[alive_[1]].score : -std::numeric_limits<double>::infinity();
     const bool was_this = locked_before && locked_by_[i - 1] == b.id;
     const double margin = was_this ? config_.unlock_margin : config_.lock_margin;
-    const bool locks = b.score - rival >= margin && (was_this || b.travelled >= config_.lock_travel);
+    const bool consistent = b.recent_fit() >= -config_.fit_margin;
+    const bool locks = consistent && b.score - rival >= margin && (was_this || b.confirmed >= 1);
     status_[i] = locks ? TrackStatus::Locked : TrackStatus::Ambiguous;
     if (locks) {
       locked_by_[i] = b.id;
@@ -294,11 +310,13 @@ class Tracker {
   TrackConfig config_;
   std::vector<Hypothesis> pool_;  // every hypothesis ever made, by id
   std::vector<int> alive_;        // the live ones, best first
+  int last_seed_ = -1000000;      // the frame of the last search
   std::vector<TrackStatus> status_;
   std::vector<std::optional<PoseBelief>> best_;
   std::vector<int> count_;
   std::vector<int> locked_by_;  // the hypothesis holding the lock, where forward-locked
   TrackStats stats_;
+  bool debug_ = std::getenv("ECHOLOC_TRACK_DEBUG") != nullptr;
 };
 
 }  // namespace
@@ -318,15 +336,13 @@ const char* to_string(TrackStatus s) {
 void TrackConfig::validate() const {
   beam.validate();
   if (window < 1) throw ConfigError("track: window must be at least 1 frame");
-  if (!(seed_every > 0.0)) throw ConfigError("track: seed_every must be > 0 metres");
   if (seed_solutions < 1) throw ConfigError("track: seed_solutions must be at least 1");
   if (!(seed_sigma.minCoeff() > 0.0) || !seed_sigma.allFinite()) throw ConfigError("track: seed_sigma must be > 0");
   if (!(lock_margin > 0.0 && unlock_margin > 0.0 && unlock_margin <= lock_margin))
     throw ConfigError("track: margins must satisfy 0 < unlock_margin <= lock_margin");
   if (!(birth_penalty >= 0.0) || !(prune_margin > lock_margin))
     throw ConfigError("track: birth_penalty must be >= 0 and prune_margin > lock_margin");
-  if (!(lock_travel >= 0.0) || !(fit_margin > 0.0) || fit_frames < 1)
-    throw ConfigError("track: lock_travel >= 0, fit_margin > 0 and fit_frames >= 1 are needed");
+  if (!(fit_margin > 0.0) || fit_frames < 1) throw ConfigError("track: fit_margin > 0 and fit_frames >= 1 are needed");
   if (!(merge_xy > 0.0 && merge_theta > 0.0)) throw ConfigError("track: merge tolerances must be > 0");
   if (max_hypotheses < 1) throw ConfigError("track: max_hypotheses must be at least 1");
 }

@@ -7,7 +7,7 @@
 //       h.score += update(h, returns of k).log_likelihood     //   match, score, refine
 //     merge(hypotheses); prune(hypotheses)                    // agreeing ones merge; weak and
 //                                                             //   inconsistent ones go
-//     if not locked and (none left or seed_every metres since the last search):
+//     if not locked and (the best explains too little, or W frames since the last search):
 //       hypotheses += segment_relocation(frames k-W+1..k)     // the search: pipeline/segment_relocation.h
 //     status k = locked     if the best leads every rival by lock_margin and explains its frames
 //                ambiguous  if hypotheses remain

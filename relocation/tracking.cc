@@ -34,6 +34,8 @@ struct Heard {
   double range = 0;
   bool in_cone = false;  // within its type's own cone, not only the widened one
   Eigen::RowVector3d H = Eigen::RowVector3d::Zero();
+  double off = 0;  // the sensor axis less the bearing of the reflection point, wrapped
+  Eigen::RowVector3d Hb = Eigen::RowVector3d::Zero();  // d off / d (x, y, theta)
 };
 
 // The targets the sensor mounted at `mount` hears from the robot pose `robot`: on their
@@ -60,17 +62,22 @@ void audible(const Scene& scene, const Pose2& robot, const Pose2& mount, const B
     if (scene.occluded(s, p.point, t)) continue;
     const ResidualTarget r = residual_target(target, s);
     Eigen::Vector2d g = r.n;
+    Heard h;
+    h.Hb << 0.0, 0.0, 1.0;  // a plane's bearing is its normal's, wherever the sensor is
     if (!r.plane) {
       const Eigen::Vector2d d = s - r.q;
       const double n = d.norm();
       if (!(n > 1e-9)) continue;
       g = d / n;
+      // theta_t = atan2(q - s), d = s - q: d theta_t / d s = (-d.y, d.x) / |d|^2.
+      const Eigen::Vector2d dt(-d.y() / (n * n), d.x() / (n * n));
+      h.Hb << -dt.x(), -dt.y(), 1.0 - dt.dot(dtheta);
     }
-    Heard h;
     h.target = t;
     h.type = target.type;
     h.range = p.range;
     h.in_cone = off <= half_cone;
+    h.off = wrap_angle(sensor.theta - p.theta_t);
     h.H << g.x(), g.y(), g.dot(dtheta);
     out.push_back(h);
   }
@@ -228,6 +235,12 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
       const double w = 1.0 / sigma2(model, z);
       A += best->H.transpose() * best->H * w;
       g += best->H.transpose() * (z - best->range) * w;
+      // The bearing: the sensor heard the target somewhere in its cone, uniformly, so its axis
+      // points at it with the spread of a uniform variable over the cone (the thesis's mean
+      // bearing, relocation/refine.h): sigma_b = cone / sqrt(12).
+      const double sb = model.cone_rad(best->type) / std::sqrt(12.0), wb = 1.0 / (sb * sb);
+      A += best->Hb.transpose() * best->Hb * wb;
+      g -= best->Hb.transpose() * best->off * wb;
       ++used;
     }
     const Eigen::Matrix3d next = A.inverse();

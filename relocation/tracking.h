@@ -43,7 +43,11 @@ struct PoseBelief {
 // cylinders 30 deg, corners 40, edges 15 up to 5 m; 1 cm + 1 % of range).
 struct BeamModel {
   double cone[4] = {30.0, 40.0, 15.0, 30.0};                // degrees, by TargetType
-  double detection[4] = {0.8, 0.6, 0.4, 0.6};               // P(heard | visible in its cone), by TargetType
+  // P(heard | the first target in its cone), by TargetType. Measured at the true poses of the
+  // real logs (docs/track.md): planes 0.53-0.79, corners 0.33-0.41, edges 0.42-0.52, pillars
+  // 0.54-0.62 (simulated drives: 0.93, 0.84, 0.72, 0.88); the lowest, so that a map's gaps do
+  // not condemn the right place.
+  double detection[4] = {0.5, 0.3, 0.4, 0.5};
   double edge_max_range = 5.0;                              // metres: edges are weak
   double range_sigma = 0.01, range_sigma_per_metre = 0.01;  // sigma(z) = range_sigma + k z
   double map_sigma = 0.03;                                  // metres: a mapped surface's own error
