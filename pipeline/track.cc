@@ -6,8 +6,6 @@
 #include <deque>
 #include <limits>
 #include <string>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Dense>
 
@@ -146,16 +144,7 @@ class Tracker {
     std::vector<int> kept;
     for (int id : alive_) {
       const Hypothesis& h = pool_[id];
-      if (debug_ && !log_.frames[k].truth) {}
-      if (debug_) {
-        const Pose2& t = *log_.frames[k].truth;
-        const double e = std::hypot(h.belief().pose.x - t.x, h.belief().pose.y - t.y);
-        if (e < 1.0) std::fprintf(stderr, "k=%d true hyp %d score %.1f (best %.1f) fit %.1f alive %zu\n", k, id, h.score, pool_[alive_.front()].score, h.recent_fit(), alive_.size());
-      }
-      if (h.recent_fit() < -2.0 * config_.fit_margin) {
-        if (debug_) std::fprintf(stderr, "k=%d drop %d (fit %.1f)\n", k, id, h.recent_fit());
-        continue;
-      }
+      if (h.recent_fit() < -2.0 * config_.fit_margin) continue;
       if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
       if (std::any_of(kept.begin(), kept.end(),
                       [&](int o) { return same_place(pool_[o].belief().pose, h.belief().pose, config_); }))
@@ -316,7 +305,6 @@ class Tracker {
   std::vector<int> count_;
   std::vector<int> locked_by_;  // the hypothesis holding the lock, where forward-locked
   TrackStats stats_;
-  bool debug_ = std::getenv("ECHOLOC_TRACK_DEBUG") != nullptr;
 };
 
 }  // namespace

@@ -40,7 +40,6 @@ struct TrackConfig {
   BeamModel beam;                             // the sonar (range limits from the log)
   OdometryConfig odometry;                    // how the log's odometry drifts (data/odometry.h defaults)
   int window = 10;                            // frames of the segments whose relocation seeds hypotheses
-  double seed_every = 5.0;                    // metres driven between seeding searches while not locked
   int seed_solutions = 8;                     // hypotheses taken from one search (its best first)
   Eigen::Vector3d seed_sigma{0.5, 0.5, 0.1};  // a seeded pose's 1-sigma (m, m, rad): segment poses are
                                               // compromises over their odometry
@@ -48,10 +47,13 @@ struct TrackConfig {
   double unlock_margin = 6.0;                 // nats: a lock holds while the lead stays above this
   double birth_penalty = 6.0;                 // nats: a hypothesis born later starts this far below the best
   double prune_margin = 25.0;                 // nats: hypotheses this far behind the best are dropped
-  double lock_travel = 8.0;                   // metres a hypothesis must have been carried before it can lock
-  double fit_margin = 8.0;                    // nats: a hypothesis explaining its last fit_frames frames this
-  int fit_frames = 6;                         //   much worse than "all clutter" is dropped (kidnap, divergence)
-  double merge_xy = 0.5;                      // metres and radians: hypotheses closer than both merge
+  // A hypothesis whose last fit_frames frames explain fit_margin nats less than "all clutter"
+  // would cannot lock and calls for a search; at twice that it is dropped (kidnapped, diverged).
+  // At the true poses of the real logs, 6 frames fall below -6.5 nats in one window in 1941
+  // (docs/track.md).
+  double fit_margin = 8.0;
+  int fit_frames = 6;
+  double merge_xy = 0.5;  // metres and radians: hypotheses closer than both merge
   double merge_theta = 0.15;
   int max_hypotheses = 24;  // the weakest beyond these are dropped
 

@@ -42,7 +42,7 @@ struct PoseBelief {
 // Polaroid ring of data/simulator.h's realistic model and data/pseudo_sonar.h (planes and
 // cylinders 30 deg, corners 40, edges 15 up to 5 m; 1 cm + 1 % of range).
 struct BeamModel {
-  double cone[4] = {30.0, 40.0, 15.0, 30.0};                // degrees, by TargetType
+  double cone[4] = {30.0, 40.0, 15.0, 30.0};  // degrees, by TargetType
   // P(heard | the first target in its cone), by TargetType. Measured at the true poses of the
   // real logs (docs/track.md): planes 0.53-0.79, corners 0.33-0.41, edges 0.42-0.52, pillars
   // 0.54-0.62 (simulated drives: 0.93, 0.84, 0.72, 0.88); the lowest, so that a map's gaps do

@@ -1,0 +1,154 @@
+// Whole-drive tracking (pipeline/track.h): on seeded random drives through shipped
+// environments the right place locks early and stays locked; a kidnapped robot's lock ends
+// and a new one forms where it was put; a real drive's floors; bad logs.
+#include "pipeline/track.h"
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "data/rings.h"
+#include "data/trajectory.h"
+#include "evaluation/track_score.h"
+#include "geometry/errors.h"
+#include "support/datasets.h"
+
+namespace echoloc {
+namespace {
+
+const std::string kRoot = ECHOLOC_SOURCE_DIR;
+
+std::vector<Eigen::Vector2d> shipped_path(const std::string& env) {
+  std::ifstream in(kRoot + "/data/datasets/" + env + "-path.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::vector<Eigen::Vector2d> path;
+  for (const auto& p : j) path.emplace_back(p[0].get<double>(), p[1].get<double>());
+  return path;
+}
+
+// A new drive along a shipped environment's path: the realistic sonar and drifting odometry of
+// scripts/make-datasets.sh, seeded.
+SonarLog random_drive(const FeatureMap& map, const std::string& env, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  return simulate_trajectory(make_scene(map), ring_b21(), drive_path(shipped_path(env)), SimulatorConfig::realistic(),
+                             OdometryConfig{}, rng);
+}
+
+TrackScore tracked(const FeatureMap& map, const SonarLog& log, const RelocationConfig& config, int first = 0,
+                   int last = -1) {
+  const SegmentRelocator relocator(map, config);
+  if (last < 0) last = static_cast<int>(log.frames.size()) - 1;
+  return score_track(track(relocator, log, first, last, TrackConfig{}), log, 0.0);
+}
+
+struct DriveCase {
+  std::string env;
+  unsigned seed;
+  int first;  // where the drive starts: the robot is lost there
+};
+std::string case_name(const ::testing::TestParamInfo<DriveCase>& info) {
+  return info.param.env + "_seed" + std::to_string(info.param.seed) + "_from" + std::to_string(info.param.first);
+}
+
+class SeededDrives : public ::testing::TestWithParam<DriveCase> {};
+
+TEST_P(SeededDrives, TheRightPlaceLocksWithinThreeMetresAndStaysLocked) {
+  const DriveCase c = GetParam();
+  const testing::Dataset d = testing::shipped_dataset(c.env, "drive");
+  const SonarLog log = random_drive(d.map, c.env, c.seed);
+  RelocationConfig config = d.config;
+  config.threads = 1;
+  const TrackScore s = tracked(d.map, log, config, c.first);
+  EXPECT_EQ(s.false_locks, 0);
+  EXPECT_GE(s.coverage, 0.99);
+  EXPECT_GE(s.within_tight, 0.99);
+  ASSERT_GE(s.online_first_lock, 0);
+  EXPECT_LE(s.metres_before_online_lock, 3.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Environments, SeededDrives,
+                         ::testing::Values(DriveCase{"building1", 101, 0}, DriveCase{"building1", 102, 120},
+                                           DriveCase{"building5", 103, 0}, DriveCase{"building5", 104, 200},
+                                           DriveCase{"museum", 105, 0}),
+                         case_name);
+
+TEST(Track, AKidnappedRobotsLockEndsAndANewOneFormsWhereItWasPut) {
+  const testing::Dataset d = testing::shipped_dataset("building5", "drive");
+  const SonarLog drive = random_drive(d.map, "building5", 7);
+  // Frames 0-149, then frames 260-409 with odometry that never saw the jump.
+  SonarLog log = drive;
+  log.frames.assign(drive.frames.begin(), drive.frames.begin() + 150);
+  const Pose2 join = drive.frames[149].odom.compose(drive.frames[259].odom.inverse());
+  for (int k = 260; k < 410 && k < static_cast<int>(drive.frames.size()); ++k) {
+    Frame f = drive.frames[k];
+    f.odom = join.compose(f.odom);
+    f.t = log.frames.back().t + 0.5;
+    log.frames.push_back(f);
+  }
+  RelocationConfig config = d.config;
+  config.threads = 1;
+  const SegmentRelocator relocator(d.map, config);
+  const TrackResult r = track(relocator, log, 0, static_cast<int>(log.frames.size()) - 1, TrackConfig{});
+  const auto error = [&](const TrackFrame& f) {
+    const Pose2& t = *log.frames[f.frame].truth;
+    return std::hypot(f.pose->x - t.x, f.pose->y - t.y);
+  };
+  int wrong_locks = 0, relocked_at = -1;
+  for (int k = 150; k < static_cast<int>(r.frames.size()); ++k) {
+    const TrackFrame& f = r.frames[k];
+    if (f.status != TrackStatus::Locked) continue;
+    if (error(f) > 1.0) ++wrong_locks;
+    if (error(f) <= 0.25 && relocked_at < 0) relocked_at = k;
+  }
+  EXPECT_LE(wrong_locks, 5) << "the old lock must end within a few frames of the jump";
+  ASSERT_GE(relocked_at, 0) << "no new lock at the new place";
+  EXPECT_LE(relocked_at, 150 + 60);
+  const TrackScore s = score_track(r, log, 0.0);
+  EXPECT_GE(s.within_loose, 0.95);
+}
+
+TEST(Track, TheRealIntelDriveLocksEverywhereWithoutAFalseLock) {
+  const FeatureMap map = read_map(kRoot + "/maps/real/intel_real.json");
+  const SonarLog log = read_log(kRoot + "/data/real/intel-sonar.json");
+  RelocationConfig config;
+  config.min_range = log.min_range;
+  config.max_range = log.max_range;
+  config.threads = 1;
+  const TrackScore s = tracked(map, log, config);
+  EXPECT_EQ(s.false_locks, 0);
+  EXPECT_GE(s.coverage, 0.95);
+  EXPECT_GE(s.within_loose, 0.95);
+  EXPECT_LE(s.metres_before_online_lock, 30.0);
+}
+
+TEST(Track, ALogWithoutOdometryOrReturnsNeverLocks) {
+  const testing::Dataset d = testing::shipped_dataset("building1", "drive");
+  SonarLog still = d.log;
+  still.frames.resize(40);
+  for (Frame& f : still.frames) {
+    f.odom = {};
+    for (auto& r : f.ranges) r.reset();
+  }
+  const SegmentRelocator relocator(d.map, d.config);
+  const TrackResult r = track(relocator, still, 0, 39, TrackConfig{});
+  ASSERT_EQ(r.frames.size(), 40u);
+  for (const TrackFrame& f : r.frames) EXPECT_NE(f.status, TrackStatus::Locked) << "frame " << f.frame;
+}
+
+TEST(Track, AFrameRangeOutsideTheLogIsRefused) {
+  const testing::Dataset d = testing::shipped_dataset("building1", "drive");
+  const SegmentRelocator relocator(d.map, d.config);
+  EXPECT_THROW(track(relocator, d.log, 5, 3, TrackConfig{}), InputError);
+  EXPECT_THROW(track(relocator, d.log, 0, static_cast<int>(d.log.frames.size()), TrackConfig{}), InputError);
+  TrackConfig bad;
+  bad.unlock_margin = 2.0 * bad.lock_margin;
+  EXPECT_THROW(track(relocator, d.log, 0, 10, bad), ConfigError);
+}
+
+}  // namespace
+}  // namespace echoloc

@@ -1,0 +1,125 @@
+// Steps 3-4 around a known pose (relocation/tracking.h): the odometry model's covariance, and a
+// frame's update and likelihood at seeded random poses of a shipped environment.
+#include "relocation/tracking.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "data/rings.h"
+#include "data/simulator.h"
+#include "geometry/errors.h"
+#include "maps/free_space.h"
+#include "support/datasets.h"
+
+namespace echoloc {
+namespace {
+
+TEST(Tracking, AStraightStepGrowsTheCovarianceByTheOdometryModel) {
+  OdometryConfig o;
+  PoseBelief b;  // exact
+  const PoseBelief p = predict(b, {2.0, 0.0, 0.0}, o);
+  EXPECT_NEAR(p.pose.x, 2.0, 1e-12);
+  const double along = o.translation_sigma * o.translation_sigma * 2.0 + std::pow(o.translation_scale * 2.0, 2);
+  const double heading =
+      o.heading_sigma_per_metre * o.heading_sigma_per_metre * 2.0 + std::pow(o.curvature_bias * 2.0, 2);
+  EXPECT_NEAR(p.cov(0, 0), along, 1e-7);
+  EXPECT_NEAR(p.cov(2, 2), heading, 1e-7);
+  EXPECT_NEAR(p.cov(1, 1), heading * 4.0 / 3.0, 1e-7);  // the heading's error bends the step sideways
+  // An uncertain heading moves the end of a step sideways: the covariance carries it (F).
+  PoseBelief turned;
+  turned.cov(2, 2) = 0.01;
+  const PoseBelief q = predict(turned, {1.0, 0.0, 0.0}, OdometryConfig::perfect());
+  EXPECT_NEAR(q.cov(1, 1), 0.01, 1e-6);
+  EXPECT_NEAR(q.cov(1, 2), 0.01, 1e-6);
+}
+
+// Ideal scans in building5 at seeded random free poses.
+struct Scan {
+  Pose2 truth;
+  std::vector<double> ranges;
+};
+
+std::vector<Scan> scans(const testing::Dataset& d, int count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const Scene scene = make_scene(d.map);
+  SimulatorConfig sim = SimulatorConfig::ideal();
+  sim.dropout = 0.0;
+  std::vector<Scan> out;
+  for (int i = 0; i < count; ++i) {
+    Scan s{random_free_pose(d.map, rng), {}};
+    for (const auto& r : simulate_scan(scene, ring_b21(), s.truth, sim, rng))
+      s.ranges.push_back(r ? *r : std::numeric_limits<double>::quiet_NaN());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+TEST(Tracking, AnUpdateFromAPerturbedPriorMovesTowardsTheTruth) {
+  const testing::Dataset d = testing::shipped_dataset("building5", "scans");
+  const Scene scene = make_scene(d.map);
+  const std::vector<Pose2> ring = ring_b21();
+  BeamModel model;
+  model.max_range = d.log.max_range;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> xy(0.0, 0.08), th(0.0, 0.03);
+  int closer = 0, n = 0;
+  double before = 0, after = 0;
+  for (const Scan& s : scans(d, 40, 3)) {
+    PoseBelief prior;
+    prior.pose = {s.truth.x + xy(rng), s.truth.y + xy(rng), s.truth.theta + th(rng)};
+    prior.cov = Eigen::Vector3d(0.1 * 0.1, 0.1 * 0.1, 0.04 * 0.04).asDiagonal();
+    const FrameUpdate u = update(scene, prior, {ring, s.ranges}, model);
+    if (u.matched < 4) continue;
+    ++n;
+    const double e0 = std::hypot(prior.pose.x - s.truth.x, prior.pose.y - s.truth.y);
+    const double e1 = std::hypot(u.posterior.pose.x - s.truth.x, u.posterior.pose.y - s.truth.y);
+    before += e0;
+    after += e1;
+    closer += e1 < e0;
+    EXPECT_LT(u.posterior.cov.trace(), prior.cov.trace());
+  }
+  ASSERT_GE(n, 25);
+  EXPECT_GE(closer, 0.85 * n);
+  EXPECT_LT(after, 0.4 * before);
+}
+
+TEST(Tracking, TheTruthExplainsAFrameBetterThanAPlaceAMetreAway) {
+  const testing::Dataset d = testing::shipped_dataset("building5", "scans");
+  const Scene scene = make_scene(d.map);
+  const std::vector<Pose2> ring = ring_b21();
+  BeamModel model;
+  model.max_range = d.log.max_range;
+  int better = 0, n = 0;
+  for (const Scan& s : scans(d, 40, 11)) {
+    PoseBelief at;
+    at.pose = s.truth;
+    at.cov = Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.02 * 0.02).asDiagonal();
+    PoseBelief off = at;
+    off.pose.x += 1.0;
+    const FrameUpdate right = update(scene, at, {ring, s.ranges}, model);
+    const FrameUpdate wrong = update(scene, off, {ring, s.ranges}, model);
+    EXPECT_DOUBLE_EQ(right.log_null, wrong.log_null);  // "all clutter" does not depend on the pose
+    ++n;
+    better += right.log_likelihood > wrong.log_likelihood;
+  }
+  EXPECT_GE(better, 0.95 * n);
+}
+
+TEST(Tracking, ABadBeamModelIsRefused) {
+  BeamModel m;
+  m.cone[0] = 0.0;
+  EXPECT_THROW(m.validate(), ConfigError);
+  m = {};
+  m.detection[2] = 1.0;  // a certain detection would make every miss impossible
+  EXPECT_THROW(m.validate(), ConfigError);
+  m = {};
+  m.clutter = 0.0;
+  EXPECT_THROW(m.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace echoloc
