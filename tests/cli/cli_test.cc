@@ -1,28 +1,22 @@
-// End-to-end tests of the `echoloc` executable (the command line of /work/shared/FORMATS.md):
+// End-to-end tests of the `echoloc` executable (the command line of docs/FORMATS.md):
 // every malformed input of tests/data/bad/ (read from its README table, so new fixtures are
 // covered automatically), bad options and usage, --help, and good runs. The binary runs as a
 // subprocess (posix_spawn, no shell) with stdout and stderr captured to files and a timeout.
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <set>
-#include <signal.h>
-#include <spawn.h>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -31,8 +25,7 @@
 
 #include "maps/feature_map.h"
 #include "support/bad_inputs.h"
-
-extern char** environ;
+#include "support/subprocess.h"
 
 namespace {
 
@@ -99,84 +92,12 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
-struct Outcome {
-  bool timed_out = false;
-  bool exited = false;  // normal exit (not a signal)
-  int code = -1;        // exit status if exited
-  int signal = 0;       // terminating signal otherwise
-  std::string out, err;
-  std::string command;  // for messages
-};
+using Outcome = echoloc::testing::ProcessOutcome;
 
-std::ostream& operator<<(std::ostream& os, const Outcome& r) {
-  os << "command: " << r.command << "\n";
-  if (r.timed_out) os << "TIMED OUT\n";
-  if (r.exited)
-    os << "exit status " << r.code << "\n";
-  else
-    os << "killed by signal " << r.signal << "\n";
-  return os << "stdout (" << r.out.size() << " bytes): " << r.out.substr(0, 2000) << "\nstderr (" << r.err.size()
-            << " bytes): " << r.err.substr(0, 2000) << "\n";
-}
-
-// Runs `echoloc args...` with stdin from /dev/null; stdout goes to `stdout_path` if given
+// Runs `echoloc args...` (tests/support/subprocess.h); stdout goes to `stdout_path` if given
 // (then Outcome::out is empty), else it is captured. Kills the child after kTimeout.
 Outcome run_echoloc(const std::vector<std::string>& args, const std::string& stdout_path = "") {
-  static int counter = 0;
-  ++counter;
-  const fs::path out_file = scratch() / ("stdout " + std::to_string(counter));
-  const fs::path err_file = scratch() / ("stderr " + std::to_string(counter));
-  Outcome r;
-  r.command = "'" + kBinary + "'";
-  for (const std::string& a : args) r.command += " '" + a + "'";
-
-  std::vector<std::string> storage{kBinary};
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  const std::string out_target = stdout_path.empty() ? out_file.string() : stdout_path;
-  posix_spawn_file_actions_addopen(&actions, 1, out_target.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, kBinary.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    ADD_FAILURE() << "posix_spawn failed: " << std::strerror(rc) << " for " << r.command;
-    return r;
-  }
-
-  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
-  int status = 0;
-  for (;;) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) {
-      ADD_FAILURE() << "waitpid failed: " << std::strerror(errno);
-      return r;
-    }
-    if (std::chrono::steady_clock::now() > deadline) {
-      r.timed_out = true;
-      ::kill(pid, SIGKILL);
-      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  r.exited = WIFEXITED(status);
-  if (r.exited) r.code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  if (stdout_path.empty()) r.out = read_file(out_file);
-  r.err = read_file(err_file);
-  std::error_code ec;
-  fs::remove(out_file, ec);
-  fs::remove(err_file, ec);
-  return r;
+  return echoloc::testing::run_process(kBinary, args, kTimeout, stdout_path);
 }
 
 // A failure as FORMATS.md requires it: a normal non-zero exit (no signal, no hang), nothing on
@@ -568,7 +489,7 @@ TEST(CliGood, BatchWindowAndStrideToFile) {
 
 // Segment ends W-1, W-1+S, ...: a stride beyond the log gives the first segment only (and must
 // not overflow into negative frame indices).
-TEST(CliGood, BatchHugeStride) {
+TEST(CliGood, BatchStrideBeyondTheLogGivesTheFirstSegmentOnly) {
   const Outcome r = run_echoloc(batch_args({"--window", "2", "--stride", std::to_string(INT_MAX)}));
   expect_success(r);
   const std::vector<json> objects = json_lines(r.out);

@@ -78,12 +78,12 @@ void expect_rejected(const ProcessOutcome& r, const std::string& path, const std
 
 constexpr std::uintmax_t k200MB = 200u << 20;
 
-TEST(HostileInput, TwoHundredMegabyteMapIsRefusedUnread) {
+TEST(HostileInput, AMapOverTheSizeLimitIsRefusedUnread) {
   const fs::path map = sparse_file("huge map.json", k200MB);
   expect_rejected(relocate(map.string(), kGoodLog), map.string(), "bytes, larger than the limit of", 100.0);
 }
 
-TEST(HostileInput, TwoHundredMegabyteLogIsRefusedUnread) {
+TEST(HostileInput, ALogOverTheSizeLimitIsRefusedUnread) {
   const fs::path log = sparse_file("huge log.json", k200MB);
   expect_rejected(relocate(kGoodMap, log.string()), log.string(), "bytes, larger than the limit of", 100.0);
 }

@@ -19,7 +19,8 @@ namespace echoloc {
 namespace {
 
 const std::string kSamples = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data/carmen";
-const std::string kRadish = "/work/shared/data/radish";
+// The whole Radish logs the repository ships (data/real/raw/README.md).
+const std::string kRadish = std::string(ECHOLOC_SOURCE_DIR) + "/data/real/raw";
 
 using testing::input_error;
 
@@ -260,7 +261,7 @@ TEST(Carmen, TruncatedGzipIsAnInputError) {
 
 TEST(Carmen, WholeInfiniteCorridorLog) {
   const std::string path = kRadish + "/infinite-corridor-corrected.log.gz";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
   const auto start = std::chrono::steady_clock::now();
   const CarmenLog log = read_carmen(path);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -279,7 +280,7 @@ TEST(Carmen, WholeInfiniteCorridorLog) {
 TEST(Carmen, WholeIntelAndCsailLogs) {
   for (const char* name : {"intel-corrected.log.gz", "csail-corrected.log.gz"}) {
     const std::string path = kRadish + "/" + name;
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
     const CarmenLog log = read_carmen(path);
     std::cout << "[          ] " << name << ": " << log.scans.size() << " scans, " << log.odometry.size()
               << " odometry\n";

@@ -266,7 +266,7 @@ Trial cut_local_map(const FeatureMap& global, std::mt19937& rng, double radius =
 
 // -------------------------------------------------------------------- (b) corridor trials
 
-TEST(Align, CorridorSubMapsAreFoundInNinetyFivePercentOfTrials) {
+TEST(Align, CorridorSubMapsCutAtRandomAreFoundWhereTheyWereCut) {
   const FeatureMap global = corridor();
   ASSERT_GT(global.features.size(), 180u);
   int successes = 0, local_features = 0;

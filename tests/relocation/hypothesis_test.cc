@@ -154,6 +154,9 @@ struct Case {
   Kind a, b;
 };
 
+// ctest and gtest print a Case as "plane-corner", not as its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << name(c.a) << "-" << name(c.b); }
+
 class GenerateLocations : public ::testing::TestWithParam<Case> {};
 
 // Sensors aimed straight at their targets: the trial pose is the truth.

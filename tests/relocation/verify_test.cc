@@ -20,7 +20,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-TEST(Verify, APoseNearTheTruthOfAFortyFrameWindowComesBackToIt) {
+TEST(Verify, APoseNearTheTruthOfAWindowComesBackToIt) {
   const testing::Dataset d = testing::shipped_dataset("building5", "drive");
   const Relocator relocator(make_scene(d.map), d.config);
   std::mt19937_64 rng(7);

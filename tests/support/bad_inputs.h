@@ -4,6 +4,7 @@
 // form of every InputError.
 #include <functional>
 #include <initializer_list>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ inline const std::string kBadInputs = std::string(ECHOLOC_SOURCE_DIR) + "/tests/
 struct BadInput {
   std::string file, where, problem;  // where is "-" for a top-level problem
 };
+
+// gtest and ctest print a row as its file name, not as its bytes.
+inline void PrintTo(const BadInput& b, std::ostream* os) { *os << b.file; }
 
 // The rows of tests/data/bad/README.md whose file starts with `prefix` ("" for all).
 std::vector<BadInput> bad_inputs(const std::string& prefix = "");

@@ -222,7 +222,7 @@ MclConfig drive_config(const SonarLog& log) {
   return c;
 }
 
-TEST(Mcl, ConvergesToTheTruthOnADriveWithinTwentyCentimetresAndFiveDegrees) {
+TEST(Mcl, ConvergesToTheTruthOnADrive) {
   const SonarLog log = l_room_drive();
   ASSERT_GT(log.frames.size(), 40u);
   const MonteCarloLocalizer mcl(testing::l_room().map, drive_config(log));
