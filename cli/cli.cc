@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "cli/mcl_options.h"
 #include "cli/options.h"
 #include "cli/progress.h"
@@ -67,9 +68,9 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
-      ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
-      ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
-      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+      ("window", defaulted(1), "W: frames per segment (1: single scans)")
+      ("stride", defaulted(1), "S: frames between segment ends")
+      ("out", defaulted(std::string("-")), "JSON Lines output file, - for stdout");
   // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
@@ -118,11 +119,11 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "global feature map M")
       ("local", po::value<std::string>(), "local feature map N, in its own frame")
-      ("position-tolerance", po::value(&ac.position_tolerance)->default_value(ac.position_tolerance), "metres: features match this close")
-      ("min-matches", po::value(&ac.min_matches)->default_value(ac.min_matches), "N: fewest matched features")
-      ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
-      ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
-      ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)");
+      ("position-tolerance", defaulted(&ac.position_tolerance), "metres: features match this close")
+      ("min-matches", defaulted(&ac.min_matches), "N: fewest matched features")
+      ("delta", defaulted(&ac.delta), "Delta: keep solutions within Delta matches of the best")
+      ("max-solutions", defaulted(&ac.max_solutions), "return at most this many solutions")
+      ("deadline-ms", defaulted(&ac.deadline_ms), "stop after this many ms (0: none)");
   // clang-format on
   po::variables_map vm;
   if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
@@ -182,12 +183,12 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
-      ("window", po::value(&ec.window)->default_value(ec.window), "W: frames per segment (1: single scans)")
-      ("stride", po::value(&ec.stride)->default_value(ec.stride), "S: frames between segment ends")
-      ("success-xy", po::value(&ec.success_xy)->default_value(ec.success_xy), "metres: a solution this close is correct")
-      ("success-theta-deg", po::value(&success_theta_deg)->default_value(success_theta_deg), "degrees: ... and this close in heading")
+      ("window", defaulted(&ec.window), "W: frames per segment (1: single scans)")
+      ("stride", defaulted(&ec.stride), "S: frames between segment ends")
+      ("success-xy", defaulted(&ec.success_xy), "metres: a solution this close is correct")
+      ("success-theta-deg", defaulted(&success_theta_deg), "degrees: ... and this close in heading")
       ("json", po::bool_switch(), "print the figures as JSON instead of a table")
-      ("method", po::value<std::string>()->default_value("search"), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
+      ("method", defaulted(std::string("search")), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
       ("html", po::value<std::string>(), "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
   // clang-format on
   desc.add(progress_options());

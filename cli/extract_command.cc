@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "data/carmen.h"
 #include "data/laser_points.h"
 #include "data/sonar_log.h"
@@ -77,26 +78,26 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("out", po::value<std::string>(), "output feature map (echoloc-map/1)")
       ("name", po::value<std::string>(), "map name (default: the input file's name)")
       ("svg", po::value<std::string>(), "also draw the map over the points into this SVG file")
-      ("svg-dot", po::value(&dot)->default_value(dot), "SVG: metres per drawn point (one dot per square)")
-      ("every", po::value(&sel.every)->default_value(sel.every), "use every N-th scan (frame) ...")
-      ("offset", po::value(&sel.offset)->default_value(sel.offset), "... starting at this one")
-      ("min-range", po::value(&min_range)->default_value(min_range), "metres: laser readings at or below are ignored")
-      ("max-range", po::value(&max_range)->default_value(max_range), "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
-      ("track", po::value(&track)->default_value(track), "--log: frames per scan of one sensor")
+      ("svg-dot", defaulted(&dot), "SVG: metres per drawn point (one dot per square)")
+      ("every", defaulted(&sel.every), "use every N-th scan (frame) ...")
+      ("offset", defaulted(&sel.offset), "... starting at this one")
+      ("min-range", defaulted(&min_range), "metres: laser readings at or below are ignored")
+      ("max-range", defaulted(&max_range), "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
+      ("track", defaulted(&track), "--log: frames per scan of one sensor")
       ("break-distance", po::value(&break_distance), "metres: gap that starts a new cluster (default 0.10; --log: 0.5)")
-      ("split-tolerance", po::value(&c.scan.split_tolerance)->default_value(c.scan.split_tolerance), "metres: split a piece where a point is farther from its chord")
-      ("min-points", po::value(&c.scan.min_points)->default_value(c.scan.min_points), "fewest points of a piece")
-      ("merge-angle-deg", po::value(&merge_angle_deg)->default_value(merge_angle_deg), "degrees: collinear pieces differ by less")
-      ("merge-distance", po::value(&c.merge_distance)->default_value(c.merge_distance), "metres: ... and lie this close to one line")
-      ("merge-gap", po::value(&c.merge_gap)->default_value(c.merge_gap), "metres: ... and leave a gap no wider")
-      ("duplicate-distance", po::value(&c.duplicate_distance)->default_value(c.duplicate_distance), "metres: overlapping parallel walls this close are one")
-      ("min-scans", po::value(&c.min_scans)->default_value(c.min_scans), "walls seen in fewer scans are dropped")
-      ("min-wall-length", po::value(&c.min_wall_length)->default_value(c.min_wall_length), "metres: shorter walls are dropped")
-      ("junction-distance", po::value(&c.junction_distance)->default_value(c.junction_distance), "metres: wall ends this close to a junction are joined")
-      ("min-jamb-scans", po::value(&c.min_jamb_scans)->default_value(c.min_jamb_scans), "a free wall end is an edge only if this many scans saw a surface end there (0: always)")
-      ("min-point-scans", po::value(&c.min_point_scans)->default_value(c.min_point_scans), "corners and edges seen in this many scans are added where walls do not give them")
-      ("min-cylinder-scans", po::value(&c.min_cylinder_scans)->default_value(c.min_cylinder_scans), "cylinders seen in fewer scans are dropped")
-      ("fit-distance", po::value(&c.fit_distance)->default_value(c.fit_distance), "metres: a point this close to a feature is explained");
+      ("split-tolerance", defaulted(&c.scan.split_tolerance), "metres: split a piece where a point is farther from its chord")
+      ("min-points", defaulted(&c.scan.min_points), "fewest points of a piece")
+      ("merge-angle-deg", defaulted(&merge_angle_deg), "degrees: collinear pieces differ by less")
+      ("merge-distance", defaulted(&c.merge_distance), "metres: ... and lie this close to one line")
+      ("merge-gap", defaulted(&c.merge_gap), "metres: ... and leave a gap no wider")
+      ("duplicate-distance", defaulted(&c.duplicate_distance), "metres: overlapping parallel walls this close are one")
+      ("min-scans", defaulted(&c.min_scans), "walls seen in fewer scans are dropped")
+      ("min-wall-length", defaulted(&c.min_wall_length), "metres: shorter walls are dropped")
+      ("junction-distance", defaulted(&c.junction_distance), "metres: wall ends this close to a junction are joined")
+      ("min-jamb-scans", defaulted(&c.min_jamb_scans), "a free wall end is an edge only if this many scans saw a surface end there (0: always)")
+      ("min-point-scans", defaulted(&c.min_point_scans), "corners and edges seen in this many scans are added where walls do not give them")
+      ("min-cylinder-scans", defaulted(&c.min_cylinder_scans), "cylinders seen in fewer scans are dropped")
+      ("fit-distance", defaulted(&c.fit_distance), "metres: a point this close to a feature is explained");
   // clang-format on
   po::variables_map vm;
   if (!parse("echoloc map extract (--carmen FILE | --log FILE) --out MAP [--svg FILE] [options]", desc, args, vm, ctx))

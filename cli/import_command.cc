@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "data/pseudo_sonar.h"
 #include "data/rings.h"
 
@@ -30,30 +31,30 @@ int import_command(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("in", po::value<std::string>(), "CARMEN laser log (plain or .gz); its poses are the truth")
       ("out", po::value<std::string>(), "output sonar log (echoloc-log/1)")
-      ("ring", po::value(&ring_name)->default_value(ring_name), "sensor ring: b21, pioneer or nomad (only sensors whose widest cone is inside the laser's view are kept)")
-      ("every", po::value(&every)->default_value(every), "one frame per N-th scan ...")
-      ("offset", po::value(&offset)->default_value(offset), "... starting at this one")
-      ("seed", po::value(&seed)->default_value(seed), "random seed (range noise, odometry)")
-      ("odometry", po::value(&odometry)->default_value(odometry), "default (drifting, data/odometry.h) or perfect")
-      ("min-range", po::value(&c.min_range)->default_value(c.min_range), "metres: sonar minimum range")
-      ("max-range", po::value(&c.max_range)->default_value(c.max_range), "metres: sonar maximum range")
-      ("laser-max-range", po::value(&c.laser_max_range)->default_value(c.laser_max_range), "metres: laser readings at or beyond are no return")
-      ("view-beta-deg", po::value(&view)->default_value(view), "degrees: a sensor is kept if this cone around its axis lies inside the laser's view")
-      ("plane-beta-deg", po::value(&plane)->default_value(plane), "degrees: full cone within which a wall's perpendicular is heard")
-      ("corner-beta-deg", po::value(&corner)->default_value(corner), "degrees: ... a corner")
-      ("edge-beta-deg", po::value(&edge)->default_value(edge), "degrees: ... an edge or free end")
-      ("cylinder-beta-deg", po::value(&cylinder)->default_value(cylinder), "degrees: ... a pillar")
-      ("clutter-beta-deg", po::value(&clutter)->default_value(clutter), "degrees: ... clutter (people, furniture)")
-      ("edge-max-range", po::value(&c.edge_max_range)->default_value(c.edge_max_range), "metres: edges are not heard farther")
-      ("clutter-max-range", po::value(&c.clutter_max_range)->default_value(c.clutter_max_range), "metres: clutter is not heard farther")
-      ("sigma", po::value(&c.range_sigma)->default_value(c.range_sigma), "metres: added range noise at zero range")
-      ("sigma-per-metre", po::value(&c.range_sigma_per_metre)->default_value(c.range_sigma_per_metre), "added range noise growth per metre")
-      ("odom-translation-sigma", po::value(&odo.translation_sigma)->default_value(odo.translation_sigma), "odometry: m per sqrt(m) of distance error")
-      ("odom-heading-sigma", po::value(&odo.heading_sigma_per_metre)->default_value(odo.heading_sigma_per_metre), "odometry: rad per sqrt(m) of heading random walk")
-      ("odom-rotation-sigma", po::value(&odo.rotation_sigma)->default_value(odo.rotation_sigma), "odometry: rad per sqrt(rad) turned")
-      ("odom-translation-scale", po::value(&odo.translation_scale)->default_value(odo.translation_scale), "odometry: distance scale error")
-      ("odom-rotation-scale", po::value(&odo.rotation_scale)->default_value(odo.rotation_scale), "odometry: rotation scale error")
-      ("odom-curvature-bias", po::value(&odo.curvature_bias)->default_value(odo.curvature_bias), "odometry: rad of heading per metre driven");
+      ("ring", defaulted(&ring_name), "sensor ring: b21, pioneer or nomad (only sensors whose widest cone is inside the laser's view are kept)")
+      ("every", defaulted(&every), "one frame per N-th scan ...")
+      ("offset", defaulted(&offset), "... starting at this one")
+      ("seed", defaulted(&seed), "random seed (range noise, odometry)")
+      ("odometry", defaulted(&odometry), "default (drifting, data/odometry.h) or perfect")
+      ("min-range", defaulted(&c.min_range), "metres: sonar minimum range")
+      ("max-range", defaulted(&c.max_range), "metres: sonar maximum range")
+      ("laser-max-range", defaulted(&c.laser_max_range), "metres: laser readings at or beyond are no return")
+      ("view-beta-deg", defaulted(&view), "degrees: a sensor is kept if this cone around its axis lies inside the laser's view")
+      ("plane-beta-deg", defaulted(&plane), "degrees: full cone within which a wall's perpendicular is heard")
+      ("corner-beta-deg", defaulted(&corner), "degrees: ... a corner")
+      ("edge-beta-deg", defaulted(&edge), "degrees: ... an edge or free end")
+      ("cylinder-beta-deg", defaulted(&cylinder), "degrees: ... a pillar")
+      ("clutter-beta-deg", defaulted(&clutter), "degrees: ... clutter (people, furniture)")
+      ("edge-max-range", defaulted(&c.edge_max_range), "metres: edges are not heard farther")
+      ("clutter-max-range", defaulted(&c.clutter_max_range), "metres: clutter is not heard farther")
+      ("sigma", defaulted(&c.range_sigma), "metres: added range noise at zero range")
+      ("sigma-per-metre", defaulted(&c.range_sigma_per_metre), "added range noise growth per metre")
+      ("odom-translation-sigma", defaulted(&odo.translation_sigma), "odometry: m per sqrt(m) of distance error")
+      ("odom-heading-sigma", defaulted(&odo.heading_sigma_per_metre), "odometry: rad per sqrt(m) of heading random walk")
+      ("odom-rotation-sigma", defaulted(&odo.rotation_sigma), "odometry: rad per sqrt(rad) turned")
+      ("odom-translation-scale", defaulted(&odo.translation_scale), "odometry: distance scale error")
+      ("odom-rotation-scale", defaulted(&odo.rotation_scale), "odometry: rotation scale error")
+      ("odom-curvature-bias", defaulted(&odo.curvature_bias), "odometry: rad of heading per metre driven");
   // clang-format on
   po::variables_map vm;
   const std::vector<std::string> rest(args.begin() + 1, args.end());

@@ -2,6 +2,7 @@
 #include <boost/program_options.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "cli/options.h"
 #include "data/observations.h"
 #include "data/sonar_log.h"
@@ -20,13 +21,13 @@ int local_map(const std::vector<std::string>& args, Context& ctx) {
   desc.add_options()("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
       ("frames", po::value<std::string>(), "A:B: fuse frames A..B, in the robot frame at B")
       ("out", po::value<std::string>(), "output feature map (echoloc-map/1)")
-      ("beta-deg", po::value(&beta_deg)->default_value(beta_deg), "visibility angle beta, full width, degrees (Eq. 3.2)")
-      ("range-tolerance", po::value(&c.range_tolerance)->default_value(c.range_tolerance), "metres: a return agrees with a feature this close ...")
-      ("range-tolerance-per-metre", po::value(&c.range_tolerance_per_metre)->default_value(c.range_tolerance_per_metre), "... plus this much per metre of range ...")
-      ("drift-per-metre", po::value(&c.drift_per_metre)->default_value(c.drift_per_metre), "... plus this much per metre travelled since the return")
+      ("beta-deg", defaulted(&beta_deg), "visibility angle beta, full width, degrees (Eq. 3.2)")
+      ("range-tolerance", defaulted(&c.range_tolerance), "metres: a return agrees with a feature this close ...")
+      ("range-tolerance-per-metre", defaulted(&c.range_tolerance_per_metre), "... plus this much per metre of range ...")
+      ("drift-per-metre", defaulted(&c.drift_per_metre), "... plus this much per metre travelled since the return")
       ("max-range", po::value<double>(), "metres: longer returns are not fused (default: the smaller of 8 and the log's max_range)")
-      ("min-support", po::value(&c.min_support)->default_value(c.min_support), "fewest returns explained by a feature (>= 3)")
-      ("min-view-baseline", po::value(&c.min_view_baseline)->default_value(c.min_view_baseline), "metres: a feature's views must be spread this far");
+      ("min-support", defaulted(&c.min_support), "fewest returns explained by a feature (>= 3)")
+      ("min-view-baseline", defaulted(&c.min_view_baseline), "metres: a feature's views must be spread this far");
   // clang-format on
   po::variables_map vm;
   if (!parse("echoloc local-map --log L --frames A:B --out MAP.json [options]", desc, args, vm, ctx)) return 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "cli/defaults.h"
 #include "geometry/errors.h"
 
 namespace echoloc {
@@ -14,35 +15,35 @@ po::options_description RelocationOptions::describe() {
   po::options_description d("Relocation (Algorithm 1) options");
   // clang-format off
   d.add_options()
-      ("range-tolerance", po::value(&c_.range_tolerance)->default_value(c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)")
-      ("beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "visibility angle beta, full width, degrees (Eq. 3.2)")
-      ("min-matches", po::value(&c_.min_matches)->default_value(c_.min_matches), "N: fewest matched returns for a solution")
-      ("delta", po::value(&c_.delta)->default_value(c_.delta), "Delta: keep solutions within Delta matches of the best")
-      ("cluster-xy", po::value(&c_.cluster_xy)->default_value(c_.cluster_xy), "x_e = y_e, metres: clustering tolerance")
-      ("cluster-theta-deg", po::value(&cluster_theta_deg_)->default_value(cluster_theta_deg_), "theta_e, degrees: clustering tolerance")
+      ("range-tolerance", defaulted(&c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)")
+      ("beta-deg", defaulted(&beta_deg_), "visibility angle beta, full width, degrees (Eq. 3.2)")
+      ("min-matches", defaulted(&c_.min_matches), "N: fewest matched returns for a solution")
+      ("delta", defaulted(&c_.delta), "Delta: keep solutions within Delta matches of the best")
+      ("cluster-xy", defaulted(&c_.cluster_xy), "x_e = y_e, metres: clustering tolerance")
+      ("cluster-theta-deg", defaulted(&cluster_theta_deg_), "theta_e, degrees: clustering tolerance")
       ("min-range", po::value<double>(), "metres; default: the log's min_range")
       ("max-range", po::value<double>(), "metres; default: the log's max_range")
-      ("range-sigma", po::value(&c_.range_sigma)->default_value(c_.range_sigma), "metres: range residual sigma at zero range, in refinement")
-      ("range-sigma-per-metre", po::value(&c_.range_sigma_per_metre)->default_value(c_.range_sigma_per_metre), "range residual sigma grows by this much per metre of range")
-      ("bearing-sigma-deg", po::value(&bearing_sigma_deg_)->default_value(bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement")
-      ("angle-sigma-deg", po::value(&angle_sigma_deg_)->default_value(angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
-      ("loss", po::value(&loss_)->default_value(loss_), "robust loss on range residuals: none, huber or cauchy")
-      ("loss-scale", po::value(&c_.loss_scale)->default_value(c_.loss_scale), "robust loss scale, in range sigmas")
-      ("refine-rounds", po::value(&c_.refine_rounds)->default_value(c_.refine_rounds), "re-match and re-solve rounds in refinement")
+      ("range-sigma", defaulted(&c_.range_sigma), "metres: range residual sigma at zero range, in refinement")
+      ("range-sigma-per-metre", defaulted(&c_.range_sigma_per_metre), "range residual sigma grows by this much per metre of range")
+      ("bearing-sigma-deg", defaulted(&bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement")
+      ("angle-sigma-deg", defaulted(&angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
+      ("loss", defaulted(&loss_), "robust loss on range residuals: none, huber or cauchy")
+      ("loss-scale", defaulted(&c_.loss_scale), "robust loss scale, in range sigmas")
+      ("refine-rounds", defaulted(&c_.refine_rounds), "re-match and re-solve rounds in refinement")
       ("unique-features", po::bool_switch(&c_.unique_features), "each feature explains at most one return")
-      ("max-solutions", po::value(&c_.max_solutions)->default_value(c_.max_solutions), "return at most this many solutions (0: all)")
-      ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
-      ("threads", po::value(&c_.threads)->default_value(c_.threads), "threads (0: all cores); the result is the same for any count")
-      ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
-      ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
-      ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
-      ("scan-generators", po::value(&scan_generators_)->default_value(scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
-      ("scan-by-kind", po::value(&scan_by_kind_)->default_value(scan_by_kind_), "segments (local-map): when the local map fused at least this share of a frame's returns, its search first pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
-      ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
-      ("converge-rounds", po::value(&converge_rounds_)->default_value(converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
+      ("max-solutions", defaulted(&c_.max_solutions), "return at most this many solutions (0: all)")
+      ("deadline-ms", defaulted(&c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
+      ("threads", defaulted(&c_.threads), "threads (0: all cores); the result is the same for any count")
+      ("segment-method", defaulted(&segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
+      ("scan-below", defaulted(&scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
+      ("scan-frames", defaulted(&scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
+      ("scan-generators", defaulted(&scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
+      ("scan-by-kind", defaulted(&scan_by_kind_), "segments (local-map): when the local map fused at least this share of a frame's returns, its search first pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
+      ("rescan-delta", defaulted(&rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
+      ("converge-rounds", defaulted(&converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
-      ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
-      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
+      ("search-below", defaulted(&search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
+      ("search-margin-sigmas", defaulted(&search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
   // clang-format on
   return d;
 }

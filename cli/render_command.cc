@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "cli/options.h"
 #include "local_mapping/local_map.h"
 #include "maps/json_support.h"
@@ -55,10 +56,10 @@ int render(const std::vector<std::string>& args, Context& ctx) {
       ("local", po::value<std::string>(), "a local feature map (its own frame) drawn over the map")
       ("local-map", po::bool_switch(), "or: draw the local map fused from the segment's returns")
       ("local-pose", po::value<std::string>(), "X,Y,THETA (metres, radians): where the local map's origin lies; default: the solution the returns hang from")
-      ("at", po::value(&rc.returns_at)->default_value(rc.returns_at), "rank of the solution the returns (and local map) hang from; 0: the truth")
+      ("at", defaulted(&rc.returns_at), "rank of the solution the returns (and local map) hang from; 0: the truth")
       ("view", po::value<std::string>(), "X0,Y0,X1,Y1: the part of the map drawn, metres (default: all of it)")
-      ("width", po::value(&rc.width)->default_value(rc.width), "picture width in pixels")
-      ("max-drawn", po::value(&rc.max_solutions)->default_value(rc.max_solutions), "draw at most this many solutions")
+      ("width", defaulted(&rc.width), "picture width in pixels")
+      ("max-drawn", defaulted(&rc.max_solutions), "draw at most this many solutions")
       ("title", po::value(&rc.title), "a line of text above the picture")
       ("out", po::value<std::string>(), "output SVG file, - for stdout");
   // clang-format on

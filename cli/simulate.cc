@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "data/rings.h"
 #include "data/simulator.h"
 #include "data/trajectory.h"
@@ -60,12 +61,12 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
       ("poses", po::value<std::string>(), "independent scans at these truth poses: a JSON array of [x, y, theta]")
       ("random", po::value(&random), "or: N independent scans at poses drawn over the map's free space")
       ("path", po::value<std::string>(), "or: drive through these waypoints, a JSON array of [x, y] (odometry with drift)")
-      ("model", po::value(&model)->default_value(model), "sonar: ideal (first echo, 30 deg cone, 1 cm, 5 % drop-outs) or realistic (per-type cones, multi-bounce, crosstalk, noise growing with range)")
-      ("people", po::value(&people)->default_value(0), "N people (0.2 m cylinders, not in the map) standing in the free space")
-      ("odometry", po::value(&odometry)->default_value(odometry), "for --path: default (drifting) or perfect")
-      ("spacing", po::value<double>()->default_value(0.15), "for --path: metres between frames")
-      ("seed", po::value(&seed)->default_value(seed), "random seed (noise, drop-outs, poses, people, odometry)")
-      ("ring", po::value(&ring_name)->default_value(ring_name), "sensor ring: b21, pioneer or nomad")
+      ("model", defaulted(&model), "sonar: ideal (first echo, 30 deg cone, 1 cm, 5 % drop-outs) or realistic (per-type cones, multi-bounce, crosstalk, noise growing with range)")
+      ("people", defaulted(&people), "N people (0.2 m cylinders, not in the map) standing in the free space")
+      ("odometry", defaulted(&odometry), "for --path: default (drifting) or perfect")
+      ("spacing", defaulted(0.15), "for --path: metres between frames")
+      ("seed", defaulted(&seed), "random seed (noise, drop-outs, poses, people, odometry)")
+      ("ring", defaulted(&ring_name), "sensor ring: b21, pioneer or nomad")
       ("sigma", po::value<double>(), "override: range noise at zero range, metres")
       ("dropout", po::value<double>(), "override: probability an echo is missed")
       ("max-range", po::value<double>(), "override: metres (default 10)")
