@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/config_file.h"
 #include "cli/defaults.h"
 #include "cli/mcl_options.h"
 #include "cli/options.h"
@@ -45,6 +46,7 @@ int relocate(const std::vector<std::string>& args, Context& ctx) {
       ("frames", po::value<std::string>(), "A:B: relocate from frames A..B with their odometry (pose at B)");
   // clang-format on
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc relocate --map M --log L (--frame K | --frames A:B) [options]", desc, args, vm, ctx)) return 0;
   if (vm.count("frame") == vm.count("frames")) throw UsageError("give exactly one of --frame K or --frames A:B");
@@ -74,6 +76,7 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx))
     return 0;
@@ -195,6 +198,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   desc.add(ro.describe());
   MclOptions mo;
   desc.add(mo.describe());
+  desc.add(config_option({"relocation", "mcl"}));
   po::variables_map vm;
   if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]",
              desc, args, vm, ctx))
@@ -268,6 +272,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
       {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
       {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
+      {"config", {config_command, "print every tuning option at its default as a config file (--defaults)"}},
   };
   return c;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/config_file.h"
 #include "cli/defaults.h"
 #include "cli/options.h"
 #include "local_mapping/local_map.h"
@@ -64,6 +65,7 @@ int render(const std::vector<std::string>& args, Context& ctx) {
       ("out", po::value<std::string>(), "output SVG file, - for stdout");
   // clang-format on
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse(
           "echoloc render --map M [--log L (--frame K | --frames A:B)] [--result R] [--local N] --out F.svg [options]",

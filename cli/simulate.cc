@@ -67,7 +67,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
       ("spacing", defaulted(0.15), "for --path: metres between frames")
       ("seed", defaulted(&seed), "random seed (noise, drop-outs, poses, people, odometry)")
       ("ring", defaulted(&ring_name), "sensor ring: b21, pioneer or nomad")
-      ("sigma", po::value<double>(), "override: range noise at zero range, metres")
+      ("range-sigma", po::value<double>(), "override: range noise at zero range, metres")
       ("dropout", po::value<double>(), "override: probability an echo is missed")
       ("max-range", po::value<double>(), "override: metres (default 10)")
       ("out", po::value<std::string>(), "output sonar log (echoloc-log/1)");
@@ -85,12 +85,12 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   if (odometry != "default" && odometry != "perfect")
     throw UsageError("--odometry must be default or perfect, not '" + odometry + "'");
   SimulatorConfig sim = model == "realistic" ? SimulatorConfig::realistic() : SimulatorConfig::ideal();
-  if (vm.count("sigma")) sim.range_sigma = vm["sigma"].as<double>();
+  if (vm.count("range-sigma")) sim.range_sigma = vm["range-sigma"].as<double>();
   if (vm.count("dropout")) sim.dropout = vm["dropout"].as<double>();
   if (vm.count("max-range")) sim.model.max_range = vm["max-range"].as<double>();
   if (!(sim.range_sigma >= 0.0) || !(sim.dropout >= 0.0 && sim.dropout <= 1.0) ||
       !(sim.model.max_range > sim.model.min_range && sim.model.max_range <= 1000.0))
-    throw ConfigError("--sigma >= 0, 0 <= --dropout <= 1 and min range < --max-range <= 1000 are required");
+    throw ConfigError("--range-sigma >= 0, 0 <= --dropout <= 1 and min range < --max-range <= 1000 are required");
   const std::string out_path = required(vm, "out");
   const FeatureMap map = read_map(required(vm, "map"));
   const Scene scene = make_scene(map);

@@ -137,18 +137,28 @@ std::string test_name(const std::string& s) {
 
 class CliBadFixture : public ::testing::TestWithParam<BadFixture> {};
 
-// Maps and logs through relocate, results through render (which reads a result back).
+// Maps, logs and config files through relocate, results through render (which reads a result
+// back).
 TEST_P(CliBadFixture, RejectsWithOneLine) {
   const BadFixture& f = GetParam();
   const std::string path = kBad + "/" + f.file;
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
-  ASSERT_TRUE(is_map || is_result || f.file.rfind("log-", 0) == 0) << f.file;
-  const Outcome r =
-      run_echoloc(is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
-                                                       (scratch() / "bad result.svg").string()}
-                            : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
-                                                       is_map ? kGoodLog : path, "--frame", "0"});
+  const bool is_config = f.file.rfind("config-", 0) == 0;
+  ASSERT_TRUE(is_map || is_result || is_config || f.file.rfind("log-", 0) == 0) << f.file;
+  std::vector<std::string> args =
+      is_result ? std::vector<std::string>{"render",
+                                           "--map",
+                                           kGoodMap,
+                                           "--result",
+                                           path,
+                                           "--out",
+                                           (scratch() / "bad result.svg").string()}
+                : std::vector<std::string>{
+                      "relocate", "--map", is_map ? path : kGoodMap, "--log", is_map || is_config ? kGoodLog : path,
+                      "--frame",  "0"};
+  if (is_config) args.insert(args.end(), {"--config", path});
+  const Outcome r = run_echoloc(args);
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
   const std::string prefix = path + ": " + (f.where == "-" ? "" : f.where + ": ");
