@@ -51,6 +51,7 @@ add_subdirectory(baselines/mcl)
 add_subdirectory(evaluation)
 add_subdirectory(report)
 add_subdirectory(cli)
+include(cmake/EcholocInstall.cmake)  # cmake --install: the echoloc CMake package
 
 if(ECHOLOC_BUILD_TESTS)
   enable_testing()

@@ -28,6 +28,8 @@ foreach(folder geometry maps data relocation local_mapping pipeline baselines/mc
   gtest_discover_tests(${suite}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${suite})
 endforeach()
 
+add_subdirectory(install)  # the installed CMake package, used by a tiny consumer
+
 if(ECHOLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
