@@ -178,6 +178,26 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
   throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive, make or extract)");
 }
 
+// What `evaluate` prints: the summary as a table or, with --json, as one object.
+void print_evaluation(std::ostream& out, const std::vector<SegmentOutcome>& outcomes, const EvaluationConfig& ec,
+                      const std::string& map_path, const std::string& log_path, double index_ms, bool json) {
+  const EvaluationSummary summary = summarize(outcomes);
+  if (json) {
+    nlohmann::json j = summary_json(summary, outcomes);
+    j["map"] = map_path;
+    j["log"] = log_path;
+    j["window"] = ec.window;
+    j["stride"] = ec.stride;
+    j["index_build_ms"] = index_ms;
+    out << j.dump() << "\n";
+  } else {
+    out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
+                             std::to_string(ec.stride) + ")",
+                         summary)
+        << index_line(index_ms);
+  }
+}
+
 int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
   EvaluationConfig ec;
@@ -191,8 +211,10 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
       ("success-xy", defaulted(&ec.success_xy), "metres: a solution this close is correct")
       ("success-theta-deg", defaulted(&success_theta_deg), "degrees: ... and this close in heading")
       ("json", po::bool_switch(), "print the figures as JSON instead of a table")
-      ("method", defaulted(std::string("search")), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
-      ("html", po::value<std::string>(), "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
+      ("method", defaulted(std::string("search")),
+       "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
+      ("html", po::value<std::string>(),
+       "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
   // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
@@ -242,21 +264,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
     rc.render.beta = relocator.relocator().config().beta;
     json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
   }
-  const EvaluationSummary summary = summarize(outcomes);
-  if (vm["json"].as<bool>()) {
-    nlohmann::json j = summary_json(summary, outcomes);
-    j["map"] = map_path;
-    j["log"] = log_path;
-    j["window"] = ec.window;
-    j["stride"] = ec.stride;
-    j["index_build_ms"] = index_ms;
-    ctx.out << j.dump() << "\n";
-  } else {
-    ctx.out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
-                                 std::to_string(ec.stride) + ")",
-                             summary)
-            << index_line(index_ms);
-  }
+  print_evaluation(ctx.out, outcomes, ec, map_path, log_path, index_ms, vm["json"].as<bool>());
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }

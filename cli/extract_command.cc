@@ -63,6 +63,27 @@ std::vector<ScanPoints> sonar_scans(const SonarLog& log, const std::string& path
   return out;
 }
 
+// What `map extract` prints: the extraction's counts, by feature type, and how much it explained.
+nlohmann::ordered_json figures(const Extraction& ex, const ExtractConfig& c, const std::string& out_path, double ms) {
+  std::map<std::string, int> types;
+  for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
+  const ExtractStats& s = ex.stats;
+  nlohmann::ordered_json j{{"map", out_path},
+                           {"scans", s.scans},
+                           {"points", s.points},
+                           {"pieces", s.pieces},
+                           {"circles", s.circles},
+                           {"walls_merged", s.walls_merged},
+                           {"walls_kept", s.walls_kept},
+                           {"cylinders_merged", s.cylinders_merged},
+                           {"features", ex.map.features.size()}};
+  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
+  j["fit_distance"] = c.fit_distance;
+  j["explained"] = s.explained_fraction();
+  j["elapsed_ms"] = ms;
+  return j;
+}
+
 }  // namespace
 
 int map_extract(const std::vector<std::string>& args, Context& ctx) {
@@ -74,7 +95,8 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   po::options_description desc("echoloc map extract");
   // clang-format off
   desc.add_options()("carmen", po::value<std::string>(), "CARMEN laser log (plain or .gz), poses taken as true")
-      ("log", po::value<std::string>(), "or: sonar log with truth (echoloc-log/1); returns become points on the sensor axes")
+      ("log", po::value<std::string>(),
+       "or: sonar log with truth (echoloc-log/1); returns become points on the sensor axes")
       ("out", po::value<std::string>(), "output feature map (echoloc-map/1)")
       ("name", po::value<std::string>(), "map name (default: the input file's name)")
       ("svg", po::value<std::string>(), "also draw the map over the points into this SVG file")
@@ -82,10 +104,12 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("every", defaulted(&sel.every), "use every N-th scan (frame) ...")
       ("offset", defaulted(&sel.offset), "... starting at this one")
       ("min-range", defaulted(&min_range), "metres: laser readings at or below are ignored")
-      ("max-range", defaulted(&max_range), "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
+      ("max-range", defaulted(&max_range),
+       "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
       ("track", defaulted(&track), "--log: frames per scan of one sensor")
       ("break-distance", po::value(&break_distance), "metres: gap that starts a new cluster (default 0.10; --log: 0.5)")
-      ("split-tolerance", defaulted(&c.scan.split_tolerance), "metres: split a piece where a point is farther from its chord")
+      ("split-tolerance", defaulted(&c.scan.split_tolerance),
+       "metres: split a piece where a point is farther from its chord")
       ("min-points", defaulted(&c.scan.min_points), "fewest points of a piece")
       ("merge-angle-deg", defaulted(&merge_angle_deg), "degrees: collinear pieces differ by less")
       ("merge-distance", defaulted(&c.merge_distance), "metres: ... and lie this close to one line")
@@ -94,8 +118,10 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("min-scans", defaulted(&c.min_scans), "walls seen in fewer scans are dropped")
       ("min-wall-length", defaulted(&c.min_wall_length), "metres: shorter walls are dropped")
       ("junction-distance", defaulted(&c.junction_distance), "metres: wall ends this close to a junction are joined")
-      ("min-jamb-scans", defaulted(&c.min_jamb_scans), "a free wall end is an edge only if this many scans saw a surface end there (0: always)")
-      ("min-point-scans", defaulted(&c.min_point_scans), "corners and edges seen in this many scans are added where walls do not give them")
+      ("min-jamb-scans", defaulted(&c.min_jamb_scans),
+       "a free wall end is an edge only if this many scans saw a surface end there (0: always)")
+      ("min-point-scans", defaulted(&c.min_point_scans),
+       "corners and edges seen in this many scans are added where walls do not give them")
       ("min-cylinder-scans", defaulted(&c.min_cylinder_scans), "cylinders seen in fewer scans are dropped")
       ("fit-distance", defaulted(&c.fit_distance), "metres: a point this close to a feature is explained");
   // clang-format on
@@ -131,23 +157,7 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
     if (!(svg << map_svg(ex.map, scans, dot)) || !svg.flush()) throw InputError(svg_path + ": write failed");
   }
 
-  std::map<std::string, int> types;
-  for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
-  const ExtractStats& s = ex.stats;
-  nlohmann::ordered_json j{{"map", out_path},
-                           {"scans", s.scans},
-                           {"points", s.points},
-                           {"pieces", s.pieces},
-                           {"circles", s.circles},
-                           {"walls_merged", s.walls_merged},
-                           {"walls_kept", s.walls_kept},
-                           {"cylinders_merged", s.cylinders_merged},
-                           {"features", ex.map.features.size()}};
-  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
-  j["fit_distance"] = c.fit_distance;
-  j["explained"] = s.explained_fraction();
-  j["elapsed_ms"] = ms;
-  ctx.out << j.dump() << "\n";
+  ctx.out << figures(ex, c, out_path, ms).dump() << "\n";
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }

@@ -25,9 +25,11 @@ po::options_description MclOptions::describe() {
       ("mcl-z-max", defaulted(&c_.z_max), "beam model weight of no echo")
       ("mcl-z-rand", defaulted(&c_.z_rand), "beam model weight of random readings")
       ("mcl-range-sigma", defaulted(&c_.sigma_hit), "metres: hit sigma at zero range")
-      ("mcl-range-sigma-per-metre", defaulted(&c_.sigma_hit_per_metre), "hit sigma grows by this much per metre of expected range")
+      ("mcl-range-sigma-per-metre", defaulted(&c_.sigma_hit_per_metre),
+       "hit sigma grows by this much per metre of expected range")
       ("mcl-lambda-short", defaulted(&c_.lambda_short), "1/m: decay of the short component")
-      ("mcl-likelihood-exponent", defaulted(&c_.likelihood_exponent), "scales each frame's log-likelihood (1: independent beams; < 1 tempers)")
+      ("mcl-likelihood-exponent", defaulted(&c_.likelihood_exponent),
+       "scales each frame's log-likelihood (1: independent beams; < 1 tempers)")
       ("mcl-beta-deg", defaulted(&beta_deg_), "degrees: visibility cone of the expected range (the search's is 50)")
       ("mcl-beta-plane-deg", defaulted(&plane_deg_), "degrees: cone for planes (0: --mcl-beta-deg)")
       ("mcl-beta-corner-deg", defaulted(&corner_deg_), "degrees: cone for corners (0: --mcl-beta-deg)")
@@ -46,7 +48,8 @@ po::options_description MclOptions::describe() {
       ("mcl-cluster-xy", defaulted(&c_.cluster_xy), "metres: particle cluster cell")
       ("mcl-cluster-theta-deg", defaulted(&cluster_theta_deg_), "degrees: particle cluster cell")
       ("mcl-max-solutions", defaulted(&c_.max_solutions), "report at most this many clusters")
-      ("mcl-min-cluster-weight", defaulted(&c_.min_cluster_weight), "drop clusters with a smaller share of the particles")
+      ("mcl-min-cluster-weight", defaulted(&c_.min_cluster_weight),
+       "drop clusters with a smaller share of the particles")
       ("mcl-seed", defaulted(&c_.seed), "random seed (with each segment's frames)")
       ("mcl-threads", defaulted(&c_.threads), "threads weighting particles");
   // clang-format on

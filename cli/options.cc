@@ -24,26 +24,47 @@ po::options_description RelocationOptions::describe() {
       ("min-range", po::value<double>(), "metres; default: the log's min_range")
       ("max-range", po::value<double>(), "metres; default: the log's max_range")
       ("range-sigma", defaulted(&c_.range_sigma), "metres: range residual sigma at zero range, in refinement")
-      ("range-sigma-per-metre", defaulted(&c_.range_sigma_per_metre), "range residual sigma grows by this much per metre of range")
-      ("bearing-sigma-deg", defaulted(&bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement")
+      ("range-sigma-per-metre", defaulted(&c_.range_sigma_per_metre),
+       "range residual sigma grows by this much per metre of range")
+      ("bearing-sigma-deg", defaulted(&bearing_sigma_deg_),
+       "degrees: weight of each return's bearing (heading) in refinement")
       ("angle-sigma-deg", defaulted(&angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
       ("loss", defaulted(&loss_), "robust loss on range residuals: none, huber or cauchy")
       ("loss-scale", defaulted(&c_.loss_scale), "robust loss scale, in range sigmas")
       ("refine-rounds", defaulted(&c_.refine_rounds), "re-match and re-solve rounds in refinement")
       ("unique-features", po::bool_switch(&c_.unique_features), "each feature explains at most one return")
       ("max-solutions", defaulted(&c_.max_solutions), "return at most this many solutions (0: all)")
-      ("deadline-ms", defaulted(&c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
+      ("deadline-ms", defaulted(&c_.deadline_ms),
+       "stop searching after this many ms, reporting \"complete\": false (0: none)")
       ("threads", defaulted(&c_.threads), "threads (0: all cores); the result is the same for any count")
-      ("segment-method", defaulted(&segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
-      ("scan-below", defaulted(&scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
-      ("scan-frames", defaulted(&scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
-      ("scan-generators", defaulted(&scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
-      ("scan-by-kind", defaulted(&scan_by_kind_), "segments (local-map): when the local map fused at least this share of a frame's returns, its search first pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
-      ("rescan-delta", defaulted(&rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
-      ("converge-rounds", defaulted(&converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
+      ("segment-method", defaulted(&segment_method_),
+       "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation "
+       "tree over every return)")
+      ("scan-below", defaulted(&scan_below_),
+       "segments (local-map): add single frames' searches when the best aligned pose explains less than this share "
+       "of the returns (0: only when none is left)")
+      ("scan-frames", defaulted(&scan_frames_),
+       "segments (local-map): search at most this many frames that way: the last, then the others with the most "
+       "returns first")
+      ("scan-generators", defaulted(&scan_generators_),
+       "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the "
+       "last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
+      ("scan-by-kind", defaulted(&scan_by_kind_),
+       "segments (local-map): when the local map fused at least this share of a frame's returns, its search first "
+       "pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
+      ("rescan-delta", defaulted(&rescan_delta_),
+       "segments (local-map): before the whole tree, search the last frame again keeping poses within this many "
+       "matches of its best (0: no second search)")
+      ("converge-rounds", defaulted(&converge_rounds_),
+       "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this "
+       "many times while their best gains returns (0: never)")
       ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
-      ("search-below", defaulted(&search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
-      ("search-margin-sigmas", defaulted(&search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
+      ("search-below", defaulted(&search_below_),
+       "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less "
+       "than this share of the returns (0: never)")
+      ("search-margin-sigmas", defaulted(&search_margin_sigmas_),
+       "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard "
+       "deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
   // clang-format on
   return d;
 }

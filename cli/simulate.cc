@@ -49,6 +49,34 @@ std::vector<std::vector<double>> read_points(const std::string& path, std::size_
   return out;
 }
 
+// `count` people as 0.2 m cylinders in the map's free space, clear of the driven path.
+void add_people(const FeatureMap& map, const std::vector<Eigen::Vector2d>& waypoints, int count, std::mt19937_64& rng,
+                std::vector<Target>& clutter) {
+  const auto near_path = [&](const Eigen::Vector2d& c) {
+    for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
+      if (point_segment_distance(c, waypoints[i], waypoints[i + 1]) < 0.7) return true;
+    return false;
+  };
+  for (int k = 0; k < count; ++k) {
+    Pose2 p = random_free_pose(map, rng, 0.5);
+    for (int tries = 0; tries < 100 && near_path(p.translation()); ++tries) p = random_free_pose(map, rng, 0.5);
+    if (!near_path(p.translation())) clutter.push_back(Target::cylinder(p.translation(), 0.2));
+  }
+}
+
+// A log of one scan at each pose: odometry equals the truth, so segments of frames mean nothing.
+SonarLog independent_scans(const Scene& scene, const std::vector<Pose2>& ring, const std::vector<Pose2>& poses,
+                           const SimulatorConfig& sim, std::mt19937_64& rng) {
+  const Simulator simulator(scene, sim);
+  SonarLog log;
+  log.sensors = ring;
+  log.min_range = sim.model.min_range;
+  log.max_range = sim.model.max_range;
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    log.frames.push_back({static_cast<double>(k), poses[k], simulator.scan(ring, poses[k], rng), poses[k]});
+  return log;
+}
+
 }  // namespace
 
 int simulate(const std::vector<std::string>& args, Context& ctx) {
@@ -60,8 +88,11 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   desc.add_options()("map", po::value<std::string>(), "feature map to simulate in")
       ("poses", po::value<std::string>(), "independent scans at these truth poses: a JSON array of [x, y, theta]")
       ("random", po::value(&random), "or: N independent scans at poses drawn over the map's free space")
-      ("path", po::value<std::string>(), "or: drive through these waypoints, a JSON array of [x, y] (odometry with drift)")
-      ("model", defaulted(&model), "sonar: ideal (first echo, 30 deg cone, 1 cm, 5 % drop-outs) or realistic (per-type cones, multi-bounce, crosstalk, noise growing with range)")
+      ("path", po::value<std::string>(),
+       "or: drive through these waypoints, a JSON array of [x, y] (odometry with drift)")
+      ("model", defaulted(&model),
+       "sonar: ideal (first echo, 30 deg cone, 1 cm, 5 % drop-outs) or realistic (per-type cones, multi-bounce, "
+       "crosstalk, noise growing with range)")
       ("people", defaulted(&people), "N people (0.2 m cylinders, not in the map) standing in the free space")
       ("odometry", defaulted(&odometry), "for --path: default (drifting) or perfect")
       ("spacing", defaulted(0.15), "for --path: metres between frames")
@@ -100,16 +131,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   std::vector<Eigen::Vector2d> waypoints;
   if (vm.count("path"))
     for (const auto& p : read_points(vm["path"].as<std::string>(), 2, "[x, y]")) waypoints.emplace_back(p[0], p[1]);
-  for (int k = 0; k < people; ++k) {  // people stand in free space, clear of the driven path
-    Pose2 p = random_free_pose(map, rng, 0.5);
-    auto near_path = [&](const Eigen::Vector2d& c) {
-      for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
-        if (point_segment_distance(c, waypoints[i], waypoints[i + 1]) < 0.7) return true;
-      return false;
-    };
-    for (int tries = 0; tries < 100 && near_path(p.translation()); ++tries) p = random_free_pose(map, rng, 0.5);
-    if (!near_path(p.translation())) sim.clutter.push_back(Target::cylinder(p.translation(), 0.2));
-  }
+  add_people(map, waypoints, people, rng, sim.clutter);
 
   SonarLog log;
   if (!waypoints.empty()) {
@@ -124,14 +146,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
       for (const auto& p : read_points(vm["poses"].as<std::string>(), 3, "[x, y, theta]"))
         poses.push_back({p[0], p[1], p[2]});
     for (int k = 0; k < random; ++k) poses.push_back(random_free_pose(map, rng));
-    const Simulator simulator(scene, sim);
-    log.sensors = ring;
-    log.min_range = sim.model.min_range;
-    log.max_range = sim.model.max_range;
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      // Independent scans: odometry equals the truth, so segments of frames mean nothing here.
-      log.frames.push_back({static_cast<double>(k), poses[k], simulator.scan(ring, poses[k], rng), poses[k]});
-    }
+    log = independent_scans(scene, ring, poses, sim, rng);
   }
   write_log(log, out_path);
   return 0;

@@ -115,6 +115,36 @@ void ExtractConfig::validate() const {
   require(fit_distance > 0.0, "fit_distance must be > 0");
 }
 
+namespace {
+
+// Step 2 for one piece p: merged into the nearest wall it continues (the grid grown with it),
+// else the start of a wall.
+void add_piece(std::vector<WallEstimate>& walls, SegmentGrid& wall_grid, const WallEstimate& p,
+               const ExtractConfig& c) {
+  const double reach = c.merge_gap + c.merge_distance;
+  int best = -1;
+  double best_d = 0.0;
+  std::optional<WallEstimate> best_wall;
+  wall_grid.visit(grown(p.box(), reach), [&](int i) {
+    if (i == best) return;
+    std::optional<WallEstimate> m = merged(walls[i], p, c);
+    const double d = m ? line_distance(0.5 * (p.a + p.b), walls[i].a, walls[i].direction()) : 0.0;
+    if (m && (best < 0 || d < best_d)) best = i, best_d = d, best_wall = std::move(m);
+  });
+  if (best < 0) {
+    best = static_cast<int>(walls.size());
+    walls.push_back(p);
+    wall_grid.insert_segment(best, p.a, p.b);
+  } else {
+    const WallEstimate old = walls[best];
+    walls[best] = std::move(*best_wall);
+    if ((walls[best].a - old.a).norm() > 1e-9) wall_grid.insert_segment(best, walls[best].a, old.a);
+    if ((walls[best].b - old.b).norm() > 1e-9) wall_grid.insert_segment(best, old.b, walls[best].b);
+  }
+}
+
+}  // namespace
+
 Extraction extract_map(std::span<const ScanPoints> scans, const ExtractConfig& c) {
   c.validate();
   Extraction out;
@@ -123,7 +153,6 @@ Extraction extract_map(std::span<const ScanPoints> scans, const ExtractConfig& c
   std::vector<Cylinder> cylinders;
   SegmentGrid wall_grid(kExtractCell), cylinder_grid(kExtractCell);
   PointEvidence corners_seen(c.point_distance), edges_seen(c.point_distance);
-  const double reach = c.merge_gap + c.merge_distance;
 
   for (int k = 0; k < int(scans.size()); ++k) {  // steps 1 and 2, scan by scan
     const ScanPoints& scan = scans[k];
@@ -141,26 +170,7 @@ Extraction extract_map(std::span<const ScanPoints> scans, const ExtractConfig& c
       }
       for (const LinePiece& piece : cluster.pieces) {
         ++stats.pieces;
-        const WallEstimate p = wall_of(piece, scan.origin((piece.first + piece.last) / 2), k);
-        int best = -1;
-        double best_d = 0.0;
-        std::optional<WallEstimate> best_wall;
-        wall_grid.visit(grown(p.box(), reach), [&](int i) {
-          if (i == best) return;
-          std::optional<WallEstimate> m = merged(walls[i], p, c);
-          const double d = m ? line_distance(0.5 * (p.a + p.b), walls[i].a, walls[i].direction()) : 0.0;
-          if (m && (best < 0 || d < best_d)) best = i, best_d = d, best_wall = std::move(m);
-        });
-        if (best < 0) {
-          best = static_cast<int>(walls.size());
-          walls.push_back(p);
-          wall_grid.insert_segment(best, p.a, p.b);
-        } else {
-          const WallEstimate old = walls[best];
-          walls[best] = std::move(*best_wall);
-          if ((walls[best].a - old.a).norm() > 1e-9) wall_grid.insert_segment(best, walls[best].a, old.a);
-          if ((walls[best].b - old.b).norm() > 1e-9) wall_grid.insert_segment(best, old.b, walls[best].b);
-        }
+        add_piece(walls, wall_grid, wall_of(piece, scan.origin((piece.first + piece.last) / 2), k), c);
       }
     }
   }

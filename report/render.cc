@@ -183,16 +183,19 @@ double nice_length(double metres) {
 
 std::string metres_text(double m) { return m >= 1.0 ? num(m) + " m" : num(m * 100.0) + " cm"; }
 
-// The legend (the symbols present) and a scale bar, in rows below the map.
-double legend(pugi::xml_node parent, const RenderInput& in, const Canvas& c, double width, double y0, bool draw) {
+// A row of the legend: its label and the symbol drawn (0-3: the feature types, 4 a return,
+// 5 a matched return, 6 a solution, 7 the truth, 8 the local map).
+struct LegendItem {
+  const char* label;
+  int kind;
+};
+
+// The legend's rows: the symbols the picture holds.
+std::vector<LegendItem> legend_items(const RenderInput& in) {
   bool has[4] = {false, false, false, false};
   for (const Feature& f : in.map->features) has[static_cast<int>(f.target.type)] = true;
   const bool solutions = in.result && !in.result->solutions.empty();
-  struct Item {
-    const char* label;
-    int kind;
-  };
-  std::vector<Item> items;
+  std::vector<LegendItem> items;
   const char* names[4] = {"plane", "corner", "edge", "cylinder"};
   for (int k = 0; k < 4; ++k)
     if (has[k]) items.push_back({names[k], k});
@@ -203,80 +206,91 @@ double legend(pugi::xml_node parent, const RenderInput& in, const Canvas& c, dou
   if (solutions) items.push_back({"solution (rank)", 6});
   if (in.truth) items.push_back({"truth", 7});
   if (in.local_map) items.push_back({"local map", 8});
+  return items;
+}
 
+// The symbol of a legend item of `kind`, centred at p.
+void legend_symbol(pugi::xml_node s, int kind, const P& p) {
+  switch (kind) {
+    case 0:
+      s.append_attribute("stroke").set_value(colour::wall);
+      s.append_attribute("stroke-width").set_value("2");
+      line(s, p - P(9, 0), p + P(9, 0));
+      break;
+    case 1:
+      s.append_attribute("fill").set_value(colour::corner);
+      square(s, p, 4, nullptr);
+      break;
+    case 2:
+      s.append_attribute("fill").set_value(colour::edge);
+      diamond(s, p, 5, nullptr);
+      break;
+    case 3:
+      s.append_attribute("fill").set_value(colour::cylinder_fill);
+      s.append_attribute("stroke").set_value(colour::cylinder);
+      circle(s, p, 5, nullptr);
+      break;
+    case 4:
+      s.append_attribute("fill").set_value("none");
+      s.append_attribute("stroke").set_value(colour::ret);
+      arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr);
+      break;
+    case 5:
+      s.append_attribute("fill").set_value("none");
+      s.append_attribute("stroke").set_value(colour::matched);
+      s.append_attribute("stroke-width").set_value("1.5");
+      arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr);
+      break;
+    case 6:
+      robot(s, p, 0.0, 6, "", colour::best, "", false);
+      break;
+    case 7:
+      robot(s, p, 0.0, 6, "", colour::truth, "", true);
+      break;
+    case 8:
+      s.append_attribute("stroke").set_value(colour::local);
+      s.append_attribute("stroke-width").set_value("3");
+      line(s, p - P(9, 0), p + P(9, 0));
+      break;
+  }
+}
+
+// A scale bar of bar_m metres, right-aligned on the legend's first row.
+void scale_bar(pugi::xml_node g, const Canvas& c, double width, double y0, double bar_m) {
+  const double x1 = width - kMargin, x0 = x1 - bar_m * c.scale, yb = y0 + kRow / 2 + 2;
+  pugi::xml_node s = add(g, "g", {{"class", "scale"}, {"stroke", "#222222"}, {"stroke-width", "1.5"}});
+  line(s, {x0, yb}, {x1, yb});
+  line(s, {x0, yb - 4}, {x0, yb + 4});
+  line(s, {x1, yb - 4}, {x1, yb + 4});
+  svg::add_text(s, "text", metres_text(bar_m),
+                {{"x", num((x0 + x1) / 2)},
+                 {"y", num(yb - 6)},
+                 {"stroke", "none"},
+                 {"fill", "#222222"},
+                 {"text-anchor", "middle"}});
+}
+
+// The legend (the symbols present) and a scale bar, in rows below the map.
+double legend(pugi::xml_node parent, const RenderInput& in, const Canvas& c, double width, double y0, bool draw) {
+  const std::vector<LegendItem> items = legend_items(in);
   const double bar_px = std::min(160.0, 0.3 * width);
   const double bar_m = nice_length(bar_px / c.scale);
   pugi::xml_node g = draw ? add(parent, "g", {{"class", "legend"}, {"font-size", num(kFont)}}) : parent;
   double x = kMargin, y = y0 + kRow / 2;
   const double right = width - kMargin - bar_px - 16;
-  for (const Item& it : items) {
+  for (const LegendItem& it : items) {
     const double w = 34 + 7.0 * std::string(it.label).size();
     if (x + w > right && x > kMargin) {
       x = kMargin;
       y += kRow;
     }
     if (draw) {
-      const P p{x + 9, y};
-      pugi::xml_node s = add(g, "g");
-      switch (it.kind) {
-        case 0:
-          s.append_attribute("stroke").set_value(colour::wall);
-          s.append_attribute("stroke-width").set_value("2");
-          line(s, p - P(9, 0), p + P(9, 0));
-          break;
-        case 1:
-          s.append_attribute("fill").set_value(colour::corner);
-          square(s, p, 4, nullptr);
-          break;
-        case 2:
-          s.append_attribute("fill").set_value(colour::edge);
-          diamond(s, p, 5, nullptr);
-          break;
-        case 3:
-          s.append_attribute("fill").set_value(colour::cylinder_fill);
-          s.append_attribute("stroke").set_value(colour::cylinder);
-          circle(s, p, 5, nullptr);
-          break;
-        case 4:
-          s.append_attribute("fill").set_value("none");
-          s.append_attribute("stroke").set_value(colour::ret);
-          arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr);
-          break;
-        case 5:
-          s.append_attribute("fill").set_value("none");
-          s.append_attribute("stroke").set_value(colour::matched);
-          s.append_attribute("stroke-width").set_value("1.5");
-          arc(s, p - P(12, 0), 18, -0.5, 0.5, nullptr);
-          break;
-        case 6:
-          robot(s, p, 0.0, 6, "", colour::best, "", false);
-          break;
-        case 7:
-          robot(s, p, 0.0, 6, "", colour::truth, "", true);
-          break;
-        case 8:
-          s.append_attribute("stroke").set_value(colour::local);
-          s.append_attribute("stroke-width").set_value("3");
-          line(s, p - P(9, 0), p + P(9, 0));
-          break;
-      }
+      legend_symbol(add(g, "g"), it.kind, P{x + 9, y});
       svg::add_text(g, "text", it.label, {{"x", num(x + 24)}, {"y", num(y + 4)}, {"fill", "#222222"}});
     }
     x += w;
   }
-  if (draw) {  // scale bar, right-aligned on the first row
-    const double x1 = width - kMargin, x0 = x1 - bar_m * c.scale, yb = y0 + kRow / 2 + 2;
-    pugi::xml_node s = add(g, "g", {{"class", "scale"}, {"stroke", "#222222"}, {"stroke-width", "1.5"}});
-    line(s, {x0, yb}, {x1, yb});
-    line(s, {x0, yb - 4}, {x0, yb + 4});
-    line(s, {x1, yb - 4}, {x1, yb + 4});
-    svg::add_text(s, "text", metres_text(bar_m),
-                  {{"x", num((x0 + x1) / 2)},
-                   {"y", num(yb - 6)},
-                   {"stroke", "none"},
-                   {"fill", "#222222"},
-                   {"text-anchor", "middle"}});
-  }
+  if (draw) scale_bar(g, c, width, y0, bar_m);
   return y + kRow / 2 - y0 + 6;  // the legend's height
 }
 
