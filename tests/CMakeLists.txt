@@ -25,7 +25,9 @@ foreach(folder geometry maps data relocation local_mapping pipeline baselines/mc
   target_compile_definitions(${suite}_tests PRIVATE ECHOLOC_BINARY="$<TARGET_FILE:echoloc>")
   echoloc_warnings(${suite}_tests)
   add_dependencies(${suite}_tests echoloc)
-  gtest_discover_tests(${suite}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${suite})
+  # NO_PRETTY_VALUES: a parameter's name (its INSTANTIATE_TEST_SUITE_P generator) ends the ctest name;
+  # CMake's pretty values would append the printed value ("56-byte object <...>") to it.
+  gtest_discover_tests(${suite}_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS ${suite})
 endforeach()
 
 add_subdirectory(install)  # the installed CMake package, used by a tiny consumer

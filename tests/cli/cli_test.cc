@@ -25,6 +25,7 @@
 
 #include "maps/feature_map.h"
 #include "support/bad_inputs.h"
+#include "support/scratch.h"
 #include "support/subprocess.h"
 
 namespace {
@@ -41,32 +42,8 @@ const std::string kGoodLog = kData + "/good-log.json";  // 3 frames, 2 sensors
 
 constexpr auto kTimeout = std::chrono::seconds(30);
 
-// A scratch directory for this test process, with a space in its name so that paths with
-// spaces are exercised everywhere; removed at exit.
-class Scratch {
- public:
-  Scratch() {
-    std::string pattern = (fs::temp_directory_path() / "echoloc cli test XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) {
-      std::perror("mkdtemp");
-      std::abort();
-    }
-    dir_ = pattern;
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  const fs::path& dir() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
-
-const fs::path& scratch() {
-  static const Scratch s;
-  return s.dir();
-}
+// The scratch directory of this test process (tests/support/scratch.h; its name has a space).
+const fs::path& scratch() { return echoloc::testing::scratch_dir("cli test"); }
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -8,12 +8,12 @@
 #include <fstream>
 #include <regex>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/scratch.h"
 #include "support/subprocess.h"
 
 namespace echoloc {
@@ -30,14 +30,7 @@ const std::string kDrive = kSource + "/data/datasets/building1-drive.json";
 const std::string kMuseum = kSource + "/maps/environments/museum.json";
 const std::string kMuseumDrive = kSource + "/data/datasets/museum-drive.json";
 
-fs::path scratch(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("echoloc config test " + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_dir("config test") / name; }
 
 ProcessOutcome run(const std::vector<std::string>& args) {
   return testing::run_process(ECHOLOC_BINARY, args, std::chrono::seconds(60));

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/scratch.h"
 #include "support/subprocess.h"
 
 namespace {
@@ -24,23 +25,8 @@ const std::string kData = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data";
 const std::string kGoodMap = kData + "/good-map.json";
 const std::string kGoodLog = kData + "/good-log.json";
 
-// A scratch directory (with a space, as users' paths have) for this test process.
-const fs::path& scratch() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      std::string pattern = (fs::temp_directory_path() / "echoloc hostile XXXXXX").string();
-      if (!::mkdtemp(pattern.data())) std::abort();
-      path = pattern;
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
+// The scratch directory of this test process (tests/support/scratch.h; its name has a space).
+const fs::path& scratch() { return echoloc::testing::scratch_dir("hostile"); }
 
 // A file of `bytes` bytes that takes no disk space (a hole; reads as zeros).
 fs::path sparse_file(const std::string& name, std::uintmax_t bytes) {

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -16,6 +15,7 @@
 
 #include "data/sonar_log.h"
 #include "maps/feature_map.h"
+#include "support/scratch.h"
 #include "support/subprocess.h"
 
 namespace echoloc {
@@ -26,14 +26,7 @@ using testing::ProcessOutcome;
 
 const std::string kSamples = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data/carmen/";
 
-fs::path scratch(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("echoloc-real-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_dir("real cli test") / name; }
 
 ProcessOutcome run(const std::vector<std::string>& args) {
   return testing::run_process(ECHOLOC_BINARY, args, std::chrono::seconds(60));

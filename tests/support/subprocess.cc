@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/scratch.h"
+
 extern char** environ;
 
 namespace echoloc::testing {
@@ -27,26 +29,15 @@ std::string slurp(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Capture files for this test process, removed at exit.
-class CaptureDir {
- public:
-  CaptureDir() {
-    std::string pattern = (fs::temp_directory_path() / "echoloc subprocess XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) {
-      std::perror("mkdtemp");
-      std::abort();
-    }
-    dir_ = pattern;
-  }
-  ~CaptureDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  const fs::path& dir() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
+// Capture files, in this test process's scratch directory.
+const fs::path& capture_dir() {
+  static const fs::path dir = [] {
+    fs::path d = scratch_dir("subprocess") / "captured";
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
 
 }  // namespace
 
@@ -64,11 +55,10 @@ std::ostream& operator<<(std::ostream& os, const ProcessOutcome& r) {
 
 ProcessOutcome run_process(const std::string& program, const std::vector<std::string>& args,
                            std::chrono::milliseconds timeout, const std::string& stdout_path) {
-  static const CaptureDir capture;
   static int counter = 0;
   ++counter;
-  const fs::path out_file = capture.dir() / ("stdout " + std::to_string(counter));
-  const fs::path err_file = capture.dir() / ("stderr " + std::to_string(counter));
+  const fs::path out_file = capture_dir() / ("stdout " + std::to_string(counter));
+  const fs::path err_file = capture_dir() / ("stderr " + std::to_string(counter));
   ProcessOutcome r;
   r.command = "'" + program + "'";
   for (const std::string& a : args) r.command += " '" + a + "'";
