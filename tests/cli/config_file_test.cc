@@ -21,6 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::expect_failure;
 using testing::ProcessOutcome;
 
 const std::string kSource = ECHOLOC_SOURCE_DIR;
@@ -40,14 +41,6 @@ void expect_success(const ProcessOutcome& r) {
   ASSERT_TRUE(r.exited) << r;
   EXPECT_EQ(r.code, 0) << r;
   EXPECT_EQ(r.err, "") << r;
-}
-
-void expect_failure(const ProcessOutcome& r, int code, const std::string& mentions) {
-  ASSERT_TRUE(r.exited) << r;
-  EXPECT_EQ(r.code, code) << r;
-  EXPECT_EQ(r.out, "") << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
-  EXPECT_NE(r.err.find(mentions), std::string::npos) << "expected '" << mentions << "' in\n" << r;
 }
 
 std::string write(const std::string& name, const json& j) {

@@ -22,6 +22,7 @@ namespace echoloc {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::expect_failure;
 using testing::ProcessOutcome;
 
 const std::string kSamples = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data/carmen/";
@@ -30,14 +31,6 @@ fs::path scratch(const std::string& name) { return testing::scratch_dir("real cl
 
 ProcessOutcome run(const std::vector<std::string>& args) {
   return testing::run_process(ECHOLOC_BINARY, args, std::chrono::seconds(60));
-}
-
-void expect_failure(const ProcessOutcome& r, int code, const std::string& mentions) {
-  ASSERT_TRUE(r.exited) << r;
-  EXPECT_EQ(r.code, code) << r;
-  EXPECT_EQ(r.out, "") << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
-  EXPECT_NE(r.err.find(mentions), std::string::npos) << "expected '" << mentions << "' in\n" << r;
 }
 
 TEST(MapExtractCli, BuildsAMapFromACarmenLog) {

@@ -1,5 +1,6 @@
 #include "support/subprocess.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -114,6 +115,14 @@ ProcessOutcome run_process(const std::string& program, const std::vector<std::st
   fs::remove(out_file, ec);
   fs::remove(err_file, ec);
   return r;
+}
+
+void expect_failure(const ProcessOutcome& r, int code, const std::string& mentions) {
+  ASSERT_TRUE(r.exited) << r;
+  EXPECT_EQ(r.code, code) << r;
+  EXPECT_EQ(r.out, "") << r;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
+  EXPECT_NE(r.err.find(mentions), std::string::npos) << "expected '" << mentions << "' in\n" << r;
 }
 
 }  // namespace echoloc::testing

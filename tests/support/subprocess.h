@@ -26,4 +26,8 @@ std::ostream& operator<<(std::ostream& os, const ProcessOutcome& r);
 ProcessOutcome run_process(const std::string& program, const std::vector<std::string>& args,
                            std::chrono::milliseconds timeout, const std::string& stdout_path = "");
 
+// Test failures unless r is a failure as FORMATS.md requires it: exit status `code`, nothing on
+// stdout, one line on stderr that contains `mentions`.
+void expect_failure(const ProcessOutcome& r, int code, const std::string& mentions);
+
 }  // namespace echoloc::testing
