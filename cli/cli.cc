@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/config_file.h"
+#include "cli/defaults.h"
 #include "cli/mcl_options.h"
 #include "cli/options.h"
 #include "cli/progress.h"
@@ -45,6 +47,7 @@ int relocate(const std::vector<std::string>& args, Context& ctx) {
       ("frames", po::value<std::string>(), "A:B: relocate from frames A..B with their odometry (pose at B)");
   // clang-format on
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc relocate --map M --log L (--frame K | --frames A:B) [options]", desc, args, vm, ctx)) return 0;
   if (vm.count("frame") == vm.count("frames")) throw UsageError("give exactly one of --frame K or --frames A:B");
@@ -68,12 +71,13 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
-      ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
-      ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
-      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+      ("window", defaulted(1), "W: frames per segment (1: single scans)")
+      ("stride", defaulted(1), "S: frames between segment ends")
+      ("out", defaulted(std::string("-")), "JSON Lines output file, - for stdout");
   // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx))
     return 0;
@@ -119,11 +123,11 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "global feature map M")
       ("local", po::value<std::string>(), "local feature map N, in its own frame")
-      ("position-tolerance", po::value(&ac.position_tolerance)->default_value(ac.position_tolerance), "metres: features match this close")
-      ("min-matches", po::value(&ac.min_matches)->default_value(ac.min_matches), "N: fewest matched features")
-      ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
-      ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
-      ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)");
+      ("position-tolerance", defaulted(&ac.position_tolerance), "metres: features match this close")
+      ("min-matches", defaulted(&ac.min_matches), "N: fewest matched features")
+      ("delta", defaulted(&ac.delta), "Delta: keep solutions within Delta matches of the best")
+      ("max-solutions", defaulted(&ac.max_solutions), "return at most this many solutions")
+      ("deadline-ms", defaulted(&ac.deadline_ms), "stop after this many ms (0: none)");
   // clang-format on
   po::variables_map vm;
   if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
@@ -175,6 +179,26 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
   throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive, make or extract)");
 }
 
+// What `evaluate` prints: the summary as a table or, with --json, as one object.
+void print_evaluation(std::ostream& out, const std::vector<SegmentOutcome>& outcomes, const EvaluationConfig& ec,
+                      const std::string& map_path, const std::string& log_path, double index_ms, bool json) {
+  const EvaluationSummary summary = summarize(outcomes);
+  if (json) {
+    nlohmann::json j = summary_json(summary, outcomes);
+    j["map"] = map_path;
+    j["log"] = log_path;
+    j["window"] = ec.window;
+    j["stride"] = ec.stride;
+    j["index_build_ms"] = index_ms;
+    out << j.dump() << "\n";
+  } else {
+    out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
+                             std::to_string(ec.stride) + ")",
+                         summary)
+        << index_line(index_ms);
+  }
+}
+
 int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   if (std::find(args.begin(), args.end(), "--track") != args.end()) return evaluate_track(args, ctx);
   RelocationOptions ro;
@@ -184,18 +208,21 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
-      ("window", po::value(&ec.window)->default_value(ec.window), "W: frames per segment (1: single scans)")
-      ("stride", po::value(&ec.stride)->default_value(ec.stride), "S: frames between segment ends")
-      ("success-xy", po::value(&ec.success_xy)->default_value(ec.success_xy), "metres: a solution this close is correct")
-      ("success-theta-deg", po::value(&success_theta_deg)->default_value(success_theta_deg), "degrees: ... and this close in heading")
+      ("window", defaulted(&ec.window), "W: frames per segment (1: single scans)")
+      ("stride", defaulted(&ec.stride), "S: frames between segment ends")
+      ("success-xy", defaulted(&ec.success_xy), "metres: a solution this close is correct")
+      ("success-theta-deg", defaulted(&success_theta_deg), "degrees: ... and this close in heading")
       ("json", po::bool_switch(), "print the figures as JSON instead of a table")
-      ("method", po::value<std::string>()->default_value("search"), "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
-      ("html", po::value<std::string>(), "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
+      ("method", defaulted(std::string("search")),
+       "search (Algorithm 1), mcl (Monte Carlo localization, the baseline) or both side by side")
+      ("html", po::value<std::string>(),
+       "also write a self-contained HTML report (tables, plots, pictures of failures) to this file");
   // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
   MclOptions mo;
   desc.add(mo.describe());
+  desc.add(config_option({"relocation", "mcl"}));
   po::variables_map vm;
   if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]",
              desc, args, vm, ctx))
@@ -239,21 +266,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
     rc.render.beta = relocator.relocator().config().beta;
     json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
   }
-  const EvaluationSummary summary = summarize(outcomes);
-  if (vm["json"].as<bool>()) {
-    nlohmann::json j = summary_json(summary, outcomes);
-    j["map"] = map_path;
-    j["log"] = log_path;
-    j["window"] = ec.window;
-    j["stride"] = ec.stride;
-    j["index_build_ms"] = index_ms;
-    ctx.out << j.dump() << "\n";
-  } else {
-    ctx.out << summary_table(map_path + " / " + log_path + "  (window " + std::to_string(ec.window) + ", stride " +
-                                 std::to_string(ec.stride) + ")",
-                             summary)
-            << index_line(index_ms);
-  }
+  print_evaluation(ctx.out, outcomes, ec, map_path, log_path, index_ms, vm["json"].as<bool>());
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }
@@ -270,6 +283,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
       {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
       {"track", {track_command, "relocate a whole log: every frame's pose and how sure it is"}},
+      {"config", {config_command, "print every tuning option at its default as a config file (--defaults)"}},
   };
   return c;
 }

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/config_file.h"
 #include "cli/options.h"
 #include "cli/progress.h"
 #include "evaluation/track_score.h"
@@ -101,6 +102,7 @@ int track_command(const std::vector<std::string>& args, Context& ctx) {
   desc.add(to.describe());
   desc.add(progress_options());
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc track --map M --log L [--out F] [options]", desc, args, vm, ctx)) return 0;
   const std::string out_path = vm["out"].as<std::string>();
@@ -134,6 +136,7 @@ int evaluate_track(const std::vector<std::string>& args, Context& ctx) {
   desc.add(to.describe());
   desc.add(progress_options());
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc evaluate --track --map M --log L [--frames A:B] [--json] [options]", desc, args, vm, ctx))
     return 0;
