@@ -23,6 +23,8 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(pugixml REQUIRED)  # SVG and HTML as a DOM (pipeline/render, pipeline/report)
+find_package(yaml-cpp REQUIRED)  # map_server grid YAML (maps/grid); imported target yaml-cpp
+find_package(PNG REQUIRED)  # map_server grid images (maps/grid)
 
 # Warnings on our own targets only (never on the imported ones).
 function(echoloc_warnings target)

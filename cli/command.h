@@ -32,6 +32,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx);
 int local_map(const std::vector<std::string>& args, Context& ctx);
 int render(const std::vector<std::string>& args, Context& ctx);
 int map_extract(const std::vector<std::string>& args, Context& ctx);     // echoloc map extract
+int map_rasterize(const std::vector<std::string>& args, Context& ctx);   // echoloc map rasterize
 int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
 
 }  // namespace echoloc

@@ -13,6 +13,7 @@
 #include "data/laser_points.h"
 #include "data/sonar_log.h"
 #include "maps/extract.h"
+#include "maps/grid_extract.h"
 #include "report/map_svg.h"
 
 namespace echoloc {
@@ -62,6 +63,65 @@ std::vector<ScanPoints> sonar_scans(const SonarLog& log, const std::string& path
   return out;
 }
 
+// Peak resident memory of this process so far (VmHWM), in MB; -1 where /proc is absent.
+double peak_mb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
+
+// --grid: a map_server grid scanned by a virtual laser (maps/grid_extract.h).
+int grid_extract(const po::variables_map& vm, const std::string& out_path, double dot, const ExtractConfig& c,
+                 Context& ctx) {
+  const std::string in_path = vm["grid"].as<std::string>();
+  const auto started = std::chrono::steady_clock::now();
+  const GridRead read = read_grid(in_path);
+  GridExtractConfig gc;
+  gc.extract = c;
+  GridExtraction ex = extract_grid(read.grid, gc);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  ex.map.name = vm.count("name") ? vm["name"].as<std::string>() : std::filesystem::path(in_path).filename().string();
+  if (ex.map.features.empty()) throw InputError(in_path + ": no wall or pillar survived extraction");
+  write_map(ex.map, out_path);
+  if (vm.count("svg")) {  // the map over the grid's occupied cells
+    ScanPoints occupied;
+    for (int j = 0; j < read.grid.height; ++j)
+      for (int i = 0; i < read.grid.width; ++i)
+        if (read.grid.at(i, j) == Cell::Occupied) occupied.points.push_back(read.grid.centre(i, j));
+    occupied.origins.push_back(Eigen::Vector2d::Zero());
+    const std::string svg_path = vm["svg"].as<std::string>();
+    std::ofstream svg(svg_path);
+    if (!(svg << map_svg(ex.map, std::span(&occupied, 1), dot)) || !svg.flush())
+      throw InputError(svg_path + ": write failed");
+  }
+  std::map<std::string, int> types;
+  for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
+  const GridExtractStats& s = ex.stats;
+  const GridReport& r = read.report;
+  nlohmann::ordered_json j{{"map", out_path},
+                           {"grid", {read.grid.width, read.grid.height}},
+                           {"resolution", read.grid.resolution},
+                           {"cells", {{"free", r.free}, {"occupied", r.occupied}, {"unknown", r.unknown}}},
+                           {"occupied_thresh_used", r.occupied_used},
+                           {"decision", r.decision},
+                           {"speckle_cells", s.speckle_cells},
+                           {"scans", s.extract.scans},
+                           {"points", s.extract.points},
+                           {"walls_merged", s.extract.walls_merged},
+                           {"walls_kept", s.extract.walls_kept},
+                           {"frontier_edges_dropped", s.frontier_edges},
+                           {"features", ex.map.features.size()}};
+  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
+  j["boundary_cells"] = s.boundary_cells;
+  j["coverage"] = s.coverage();
+  j["elapsed_ms"] = ms;
+  j["peak_mb"] = peak_mb();
+  ctx.out << j.dump() << "\n";
+  if (!ctx.out.flush()) throw InputError("-: write failed");
+  return 0;
+}
+
 }  // namespace
 
 int map_extract(const std::vector<std::string>& args, Context& ctx) {
@@ -74,6 +134,7 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("carmen", po::value<std::string>(), "CARMEN laser log (plain or .gz), poses taken as true")
       ("log", po::value<std::string>(), "or: sonar log with truth (echoloc-log/1); returns become points on the sensor axes")
+      ("grid", po::value<std::string>(), "or: ROS map_server occupancy grid (YAML beside a PGM or PNG image)")
       ("out", po::value<std::string>(), "output feature map (echoloc-map/1)")
       ("name", po::value<std::string>(), "map name (default: the input file's name)")
       ("svg", po::value<std::string>(), "also draw the map over the points into this SVG file")
@@ -99,15 +160,18 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("fit-distance", po::value(&c.fit_distance)->default_value(c.fit_distance), "metres: a point this close to a feature is explained");
   // clang-format on
   po::variables_map vm;
-  if (!parse("echoloc map extract (--carmen FILE | --log FILE) --out MAP [--svg FILE] [options]", desc, args, vm, ctx))
+  if (!parse("echoloc map extract (--carmen FILE | --log FILE | --grid MAP.yaml) --out MAP [--svg FILE] [options]",
+             desc, args, vm, ctx))
     return 0;
-  if (vm.count("carmen") == vm.count("log")) throw UsageError("give exactly one of --carmen FILE or --log FILE");
+  if (vm.count("carmen") + vm.count("log") + vm.count("grid") != 1)
+    throw UsageError("give exactly one of --carmen FILE, --log FILE or --grid MAP.yaml");
   if (sel.every < 1 || sel.offset < 0) throw UsageError("--every must be at least 1 and --offset at least 0");
   if (track < 1) throw UsageError("--track must be at least 1");
   if (!(min_range >= 0.0 && max_range > min_range)) throw UsageError("0 <= --min-range < --max-range required");
   if (!(dot > 0.0)) throw UsageError("--svg-dot must be positive");
   c.merge_angle = merge_angle_deg * ExtractConfig::kDeg;
   const std::string out_path = required(vm, "out");
+  if (vm.count("grid")) return grid_extract(vm, out_path, dot, c, ctx);
   const std::string in_path = vm.count("carmen") ? vm["carmen"].as<std::string>() : vm["log"].as<std::string>();
   c.scan.break_distance = break_distance >= 0.0 ? break_distance : vm.count("log") ? 0.5 : c.scan.break_distance;
 

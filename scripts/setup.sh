@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libcgal-dev libeigen3-dev libceres-dev libboost-program-options-dev
           nlohmann-json3-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev python3
-          libpugixml-dev chromium libpng-dev
+          libpugixml-dev chromium libpng-dev libyaml-cpp-dev
           clang libclang-rt-14-dev)  # clang: libFuzzer and sanitizers (scripts/fuzz.sh, sanitize.sh)
 missing=()
 for p in "${packages[@]}"; do

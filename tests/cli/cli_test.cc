@@ -222,12 +222,15 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   const std::string path = kBad + "/" + f.file;
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
-  ASSERT_TRUE(is_map || is_result || f.file.rfind("log-", 0) == 0) << f.file;
+  const bool is_grid = f.file.rfind("grid-", 0) == 0;  // map_server grids through map extract --grid
+  ASSERT_TRUE(is_map || is_result || is_grid || f.file.rfind("log-", 0) == 0) << f.file;
   const Outcome r =
-      run_echoloc(is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
-                                                       (scratch() / "bad result.svg").string()}
-                            : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
-                                                       is_map ? kGoodLog : path, "--frame", "0"});
+      run_echoloc(is_grid     ? std::vector<std::string>{"map", "extract", "--grid", path, "--out",
+                                                     (scratch() / "bad grid.json").string()}
+                  : is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
+                                                         (scratch() / "bad result.svg").string()}
+                              : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
+                                                         is_map ? kGoodLog : path, "--frame", "0"});
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
   const std::string prefix = path + ": " + (f.where == "-" ? "" : f.where + ": ");

@@ -39,6 +39,7 @@ void expect_table_covers_every_file(const std::string& prefix) {
   }
   for (const auto& entry : std::filesystem::directory_iterator(kBadInputs)) {
     const std::string name = entry.path().filename().string();
+    if (entry.is_directory()) continue;  // images/: the images the grid YAMLs name
     if (name != "README.md" && name.rfind(prefix, 0) == 0) {
       EXPECT_TRUE(listed.count(name)) << "not in the README table, so not covered: " << name;
     }

@@ -1,0 +1,3 @@
+image: images/good.pgm
+resolution: 0.05
+origin: [1.0, 2.0]

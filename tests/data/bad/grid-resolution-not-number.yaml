@@ -1,0 +1,3 @@
+image: images/good.pgm
+resolution: fine
+origin: [0.0, 0.0, 0.0]

@@ -1,0 +1,3 @@
+image: images/good.pgm
+resolution: 0
+origin: [0.0, 0.0, 0.0]
