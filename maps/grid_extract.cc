@@ -65,6 +65,10 @@ OccupancyGrid without_speckle(const OccupancyGrid& grid, int max_cells, GridExtr
   return out;
 }
 
+int speckle_cells(const OccupancyGrid& grid, const GridExtractConfig& c) {
+  return int(std::floor(c.max_speckle_area / (grid.resolution * grid.resolution) + 1e-9));
+}
+
 // Step 2: chamfer (3-4) distance of every cell to the nearest non-free cell, in thirds of a cell.
 std::vector<std::uint16_t> clearance(const OccupancyGrid& grid) {
   const int w = grid.width, h = grid.height;
@@ -112,6 +116,13 @@ std::vector<Eigen::Vector2i> scan_poses(const OccupancyGrid& grid, const GridExt
   return poses;
 }
 
+bool beside_occupied(const OccupancyGrid& grid, int i, int j) {
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di)
+      if (grid.at(i + di, j + dj) == Cell::Occupied) return true;
+  return false;
+}
+
 // Step 3: one virtual scan from the centre of cell `at`.
 ScanPoints scan_from(const OccupancyGrid& grid, const Eigen::Vector2i& at, const GridExtractConfig& c) {
   ScanPoints scan;
@@ -144,7 +155,10 @@ ScanPoints scan_from(const OccupancyGrid& grid, const Eigen::Vector2i& at, const
         hit = t;
         break;
       }
-      if (cell == Cell::Unknown) break;
+      if (cell == Cell::Unknown) {  // the hidden side of a wall (or a gap in a dotted one), or the frontier
+        if (beside_occupied(grid, i, j)) hit = t;
+        break;
+      }
     }
     if (!hit) {
       gap = true;
@@ -202,6 +216,20 @@ std::vector<ScanPoints> scans_of(const OccupancyGrid& clean, const GridExtractCo
   return scans;
 }
 
+// Rasterize: whether the cell centred at p is drawn for plane t. A one-sided wall fills the row
+// of cells just behind it (centres 0 to one cell beyond the line, on the side away from free
+// space), so the face the free side sees lies within half a cell of the line; a two-sided wall
+// fills the cells whose centres lie within half a cell.
+bool behind(const Target& t, const Eigen::Vector2d& p, double cell) {
+  const Eigen::Vector2d d = (t.b - t.a).normalized();
+  const double along = (p - t.a).dot(d), length = (t.b - t.a).norm();
+  if (along < -0.5 * cell || along > length + 0.5 * cell) return false;
+  const double left = d.x() * (p - t.a).y() - d.y() * (p - t.a).x();
+  if (t.free_side == FreeSide::Both) return std::abs(left) <= 0.5 * cell;
+  const double back = t.free_side == FreeSide::Left ? -left : left;
+  return back >= 0.0 && back < cell;
+}
+
 }  // namespace
 
 void GridExtractConfig::validate() const {
@@ -209,7 +237,7 @@ void GridExtractConfig::validate() const {
   auto require = [](bool ok, const char* what) {
     if (!ok) throw ConfigError(std::string("grid extract: ") + what);
   };
-  require(max_speckle_cells >= 0, "max_speckle_cells must be >= 0");
+  require(max_speckle_area >= 0.0, "max_speckle_area must be >= 0");
   require(pose_spacing > 0.0, "pose_spacing must be > 0");
   require(min_clearance >= 0.0, "min_clearance must be >= 0");
   require(beam_step > 0.0 && beam_step <= 10.0 * kDeg, "beam_step must be in (0, 10] degrees");
@@ -220,14 +248,14 @@ void GridExtractConfig::validate() const {
 std::vector<ScanPoints> grid_scans(const OccupancyGrid& grid, const GridExtractConfig& c) {
   c.validate();
   GridExtractStats stats;
-  return scans_of(without_speckle(grid, c.max_speckle_cells, stats), c, stats);
+  return scans_of(without_speckle(grid, speckle_cells(grid, c), stats), c, stats);
 }
 
 GridExtraction extract_grid(const OccupancyGrid& grid, const GridExtractConfig& c) {
   c.validate();
   GridExtraction out;
   GridExtractStats& stats = out.stats;
-  const OccupancyGrid clean = without_speckle(grid, c.max_speckle_cells, stats);
+  const OccupancyGrid clean = without_speckle(grid, speckle_cells(grid, c), stats);
   std::vector<ScanPoints> scans = scans_of(clean, c, stats);
   if (scans.empty())
     throw InputError("no free cell " + std::to_string(c.min_clearance) +
@@ -325,8 +353,7 @@ OccupancyGrid rasterize(const FeatureMap& map, double resolution, double margin,
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const Eigen::Vector2d p = grid.centre(i, j);
-        const bool on = t.type == TargetType::Plane ? point_segment_distance(p, t.a, t.b) <= half
-                                                    : (p - t.a).norm() <= t.radius + half;
+        const bool on = t.type == TargetType::Plane ? behind(t, p, resolution) : (p - t.a).norm() <= t.radius + half;
         if (on) grid.cells[std::size_t(j) * grid.width + i] = Cell::Occupied;
       }
   }

@@ -4,16 +4,18 @@
 // its free space and extracting the scans as a laser log is extracted (maps/extract.h), so that
 // walls, their free side, junctions, corners, edges and pillars follow the same rules.
 //
-//  1. Speckle: 8-connected occupied blobs of at most max_speckle_cells cells are cleared (to
-//     free if they touch free space, else unknown).
+//  1. Speckle: 8-connected occupied blobs of at most max_speckle_area are cleared (to free if
+//     they touch free space, else unknown).
 //  2. Poses: the grid is cut into blocks pose_spacing wide; in each, the free cell farthest from
 //     any occupied or unknown cell (a chamfer distance transform) is a laser pose, if at least
 //     min_clearance from them. So every room and corridor wider than 2 min_clearance is
 //     scanned from inside, the narrow ones from their middle.
 //  3. Scans: from each pose, beams every beam_step over the full circle walk the grid (Amanatides
 //     and Woo's traversal). A beam entering an occupied cell returns the point where it enters
-//     (on the occupied/free boundary, where a sonar would reflect); one entering unknown cells or
-//     leaving the grid or going beyond max_range returns nothing (a gap).
+//     (on the occupied/free boundary, where a sonar would reflect), and so does one entering an
+//     unknown cell beside an occupied one (the unseen inside of a wall, or a gap in a wall that
+//     SLAM drew dotted); one entering other unknown cells (the frontier), leaving the grid or
+//     going beyond max_range returns nothing (a gap).
 //  4. Extraction (maps/extract.h), its tolerances raised to the grid's staircase: a wall drawn in
 //     cells of side s returns points up to s / 2 off its line, so split and merge tolerances are
 //     at least 0.6 s, duplicate_distance 1.5 s, break_distance 2 s, fit_distance s. A wall seen
@@ -36,7 +38,9 @@ namespace echoloc {
 
 struct GridExtractConfig {
   static constexpr double kDeg = std::numbers::pi / 180.0;
-  int max_speckle_cells = 2;        // step 1: blobs of 1-2 cells are noise (a pillar of 0.1 m at 0.05 m is 12)
+  // Step 1, square metres: 4 cells at 0.05 m, 1 at 0.1 m; a pillar a sonar resolves (0.1 m radius,
+  // 0.03 m^2) is three times larger.
+  double max_speckle_area = 0.01;
   double pose_spacing = 1.0;        // step 2, metres
   double min_clearance = 0.25;      // metres: a robot's radius
   double beam_step = 0.5 * kDeg;    // step 3: 0.09 m between beams at 10 m, under two cells of 0.05 m
@@ -77,8 +81,9 @@ std::pair<std::size_t, std::size_t> boundary_coverage(const OccupancyGrid& grid,
                                                       double distance);
 
 // The grid of a feature map (`echoloc map rasterize`): cells of side `resolution` over the
-// map's box grown by `margin`; a cell is occupied if a plane passes within half a cell of its
-// centre or its centre lies inside a cylinder (or within half a cell of its circle), free if it
+// map's box grown by `margin`; a cell is occupied if its centre lies behind a one-sided plane by
+// 0 to 1 cell (so the free side sees the cells' face within half a cell of the wall), within half
+// a cell of a two-sided plane, or inside a cylinder grown by half a cell; free if it
 // is in the map's free space (maps/free_space.h: inside the walls if they close, else every
 // cell not occupied), unknown otherwise. Throws ConfigError for a non-positive resolution or
 // more than max_cells cells.
