@@ -122,7 +122,8 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
       ("min-matches", po::value(&ac.min_matches)->default_value(ac.min_matches), "N: fewest matched features")
       ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
       ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
-      ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)");
+      ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)")
+      ("pair-features", po::value(&ac.pair_features)->default_value(ac.pair_features), "M: only pairs among the M most distinctive local features generate hypotheses (0: all; building-scale maps)");
   // clang-format on
   po::variables_map vm;
   if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
@@ -139,7 +140,8 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
 }
 
 int map_command(const std::vector<std::string>& args, Context& ctx) {
-  if (args.empty()) throw UsageError("missing map subcommand (derive, make, extract or rasterize; try echoloc map --help)");
+  if (args.empty())
+    throw UsageError("missing map subcommand (derive, make, extract or rasterize; try echoloc map --help)");
   if (args[0] == "--help" || args[0] == "-h") {
     ctx.out << "usage: echoloc map derive --map IN --out OUT\n"
                "       echoloc map extract (--carmen FILE | --log FILE) --out MAP [options]\n"

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <string>
 #include <utility>
 
@@ -39,6 +40,7 @@ void validate(const AlignConfig& c) {
   require(std::isfinite(c.loss_scale) && c.loss_scale >= 0.0, "loss_scale must be >= 0 (metres)");
   require(std::isfinite(c.deadline_ms) && c.deadline_ms >= 0.0, "deadline_ms must be >= 0 (0: no deadline)");
   require(c.spare_features >= -1, "spare_features must be -1 (every pair) or >= 0");
+  require(c.pair_features >= 0, "pair_features must be >= 0 (0: every local feature)");
 }
 
 namespace {
@@ -186,6 +188,25 @@ Types types_for(const Item& local, const AlignConfig& config) {
 
 // ----------------------------------------------------------------------------- the search
 
+// The local features that generate hypotheses, ascending: all of them (m = 0 or m >= n), or the
+// m most distinctive (AlignConfig::pair_features).
+std::vector<int> distinctive(const std::vector<Item>& items, int m) {
+  std::vector<int> all(items.size());
+  std::iota(all.begin(), all.end(), 0);
+  if (m <= 0 || m >= int(items.size())) return all;
+  const auto rank = [&](int k) {
+    const Item& it = items[k];
+    return it.type == TargetType::Cylinder ? 0 : it.type == TargetType::Corner ? 1 : it.plane() ? 2 : 3;
+  };
+  std::stable_sort(all.begin(), all.end(), [&](int u, int v) {
+    if (rank(u) != rank(v)) return rank(u) < rank(v);
+    return items[u].plane() && items[u].length > items[v].length;
+  });
+  all.resize(std::size_t(m));
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 class Search {
  public:
   Search(const GlobalIndex& global, const std::vector<Item>& local, const AlignConfig& config)
@@ -231,9 +252,12 @@ class Search {
       return;
     }
     std::vector<std::pair<double, std::pair<int, int>>> pairs;
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j)
+    const std::vector<int> generators = distinctive(local_, config_.pair_features);
+    for (std::size_t u = 0; u < generators.size(); ++u)
+      for (std::size_t v = u + 1; v < generators.size(); ++v) {
+        const int i = generators[u], j = generators[v];
         if (near(i, j)) pairs.push_back({-(local_[i].centre() - local_[j].centre()).norm(), {i, j}});
+      }
     std::sort(pairs.begin(), pairs.end());
     for (const auto& [spread, ij] : pairs) {
       if (expired()) return;

@@ -115,6 +115,14 @@ struct AlignConfig {
   // the search is no longer exhaustive: a hypothesis generator for a caller that verifies its
   // poses another way (a segment's returns). >= -1.
   int spare_features = -1;
+  // Building-scale maps (hundreds of features each): 0, the default, lets every local feature
+  // generate hypotheses (as above). M > 0: only pairs among the M most distinctive local features
+  // do, ranked cylinders, then corners (concave junctions, few and well placed), then planes
+  // longest first, then edges (many are where a wall stopped being seen); every local feature is
+  // still matched and refined at each hypothesis. Not exhaustive: a solution none of whose
+  // matched pairs lies among those M is missed; for two maps of one building sharing hundreds
+  // of features it costs M^2 / 2 pairs instead of n^2 / 2 (docs/grids.md). >= 0.
+  int pair_features = 0;
 };
 
 // Throws ConfigError naming the first field outside its domain.

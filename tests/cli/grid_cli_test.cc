@@ -1,0 +1,82 @@
+// `echoloc map rasterize` and `echoloc map extract --grid` end to end: a shipped environment
+// written as a map_server grid (YAML + PGM) and extracted again, the figures printed as one JSON
+// line, and bad usage failing with one line on stderr (exit 2; bad grids, exit 1, are the
+// grid-* rows of tests/data/bad/, run by cli_test.cc).
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "maps/feature_map.h"
+#include "maps/grid.h"
+#include "support/subprocess.h"
+
+namespace echoloc {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ProcessOutcome;
+
+fs::path scratch(const std::string& name) {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("echoloc-grid-cli-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir / name;
+}
+
+ProcessOutcome run(const std::vector<std::string>& args) {
+  return testing::run_process(ECHOLOC_BINARY, args, std::chrono::seconds(60));
+}
+
+TEST(GridCli, RasterizeThenExtract) {
+  const std::string env = std::string(ECHOLOC_SOURCE_DIR) + "/maps/environments/museum.json";
+  const std::string yaml = scratch("museum grid.yaml").string(), map = scratch("museum.json").string();
+  const std::string svg = scratch("museum.svg").string();
+  const ProcessOutcome w = run({"map", "rasterize", "--map", env, "--resolution", "0.05", "--out", yaml});
+  ASSERT_EQ(w.code, 0) << w;
+  const nlohmann::json jw = nlohmann::json::parse(w.out);
+  EXPECT_EQ(jw["resolution"], 0.05);
+  EXPECT_GT(jw["occupied"].get<int>(), 1000);
+  EXPECT_TRUE(fs::exists(scratch("museum grid.pgm")));
+  const GridRead g = read_grid(yaml);
+  EXPECT_EQ(g.grid.width, jw["width"].get<int>());
+
+  const ProcessOutcome r = run({"map", "extract", "--grid", yaml, "--out", map, "--svg", svg});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_EQ(r.err, "") << r;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"planes", "corners", "edges", "cylinders", "features", "coverage", "elapsed_ms", "peak_mb",
+                          "decision", "boundary_cells"})
+    EXPECT_TRUE(j.contains(key)) << key << " in " << r.out;
+  EXPECT_EQ(j["cylinders"], 4);  // the gallery's four pillars
+  EXPECT_GE(j["coverage"].get<double>(), 0.95);
+  EXPECT_EQ(read_map(map).features.size(), j["features"].get<std::size_t>());
+  EXPECT_TRUE(fs::exists(svg));
+}
+
+TEST(GridCli, BadUsage) {
+  const std::string good = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data/good-grid.yaml";
+  const std::string map = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data/good-map.json";
+  for (const auto& [args, mentions] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"map", "extract", "--grid", good, "--carmen", good, "--out", scratch("x.json").string()}, "exactly one"},
+           {{"map", "rasterize", "--map", map, "--resolution", "0", "--out", scratch("x.yaml").string()},
+            "--resolution"},
+           {{"map", "rasterize", "--map", map, "--resolution", "0.05"}, "--out"},
+       }) {
+    const ProcessOutcome r = run(args);
+    ASSERT_TRUE(r.exited) << r;
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
+    EXPECT_NE(r.err.find(mentions), std::string::npos) << r;
+  }
+}
+
+}  // namespace
+}  // namespace echoloc
