@@ -114,6 +114,7 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
 
 int align_maps(const std::vector<std::string>& args, Context& ctx) {
   AlignConfig ac;
+  int pair_features = -1;
   po::options_description desc("echoloc align");
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "global feature map M")
@@ -123,17 +124,27 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
       ("delta", po::value(&ac.delta)->default_value(ac.delta), "Delta: keep solutions within Delta matches of the best")
       ("max-solutions", po::value(&ac.max_solutions)->default_value(ac.max_solutions), "return at most this many solutions")
       ("deadline-ms", po::value(&ac.deadline_ms)->default_value(ac.deadline_ms), "stop after this many ms (0: none)")
-      ("pair-features", po::value(&ac.pair_features)->default_value(ac.pair_features), "M: only pairs among the M most distinctive local features generate hypotheses (0: all; building-scale maps)");
+      ("fit-grid", po::value<std::string>(), "with --fit-carmen: refine the best pose by a dense fit of the log's laser points to this grid's occupied cells (the local map extracted from it)")
+      ("fit-carmen", po::value<std::string>(), "CARMEN log whose laser points (at their poses, the global map's frame) the grid is fitted to")
+      ("fit-every", po::value<int>()->default_value(5), "use every K-th scan of --fit-carmen")
+      ("pair-features", po::value(&pair_features)->default_value(-1), "M: only pairs among the M most distinctive local features generate hypotheses (0: all; -1: all up to 100 local features, else 30)");
   // clang-format on
   po::variables_map vm;
   if (!parse("echoloc align --map M --local N [options]", desc, args, vm, ctx)) return 0;
   const FeatureMap global = read_map(required(vm, "map"));
   const FeatureMap local = read_map(required(vm, "local"));
+  // Building scale (docs/grids.md): 30 distinctive features find two such maps' alignment in
+  // under a second, where every pair of 860 takes many minutes.
+  ac.pair_features = pair_features >= 0 ? pair_features : local.features.size() > 100 ? 30 : 0;
   const auto started = Clock::now();
   const RelocationResult result = align(global, local, ac);
   nlohmann::json j = result_json(0, 0, result, ms_since(started), global, {});
   j.erase("first");
   j.erase("last");
+  if (vm.count("fit-grid") != vm.count("fit-carmen")) throw UsageError("--fit-grid and --fit-carmen go together");
+  if (vm.count("fit-grid") && !result.solutions.empty())  // the reference: a dense fit of the log's points
+    j["dense_fit"] = dense_fit(vm["fit-grid"].as<std::string>(), vm["fit-carmen"].as<std::string>(),
+                               std::max(1, vm["fit-every"].as<int>()), result.solutions.front().pose);
   ctx.out << j.dump() << "\n";
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;

@@ -6,8 +6,10 @@
 #include <vector>
 
 #include <boost/program_options.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "geometry/errors.h"
+#include "geometry/pose2.h"
 
 namespace echoloc {
 
@@ -31,8 +33,12 @@ std::string required(const boost::program_options::variables_map& vm, const char
 int simulate(const std::vector<std::string>& args, Context& ctx);
 int local_map(const std::vector<std::string>& args, Context& ctx);
 int render(const std::vector<std::string>& args, Context& ctx);
-int map_extract(const std::vector<std::string>& args, Context& ctx);     // echoloc map extract
-int map_rasterize(const std::vector<std::string>& args, Context& ctx);   // echoloc map rasterize
+int map_extract(const std::vector<std::string>& args, Context& ctx);    // echoloc map extract
+int map_rasterize(const std::vector<std::string>& args, Context& ctx);  // echoloc map rasterize
+// echoloc align --fit-grid G --fit-carmen L: the dense fit of L's laser points (every `every`-th
+// scan) to G's occupied cells from `initial` (relocation/grid_fit.h), rigid and with a scale, as
+// JSON {"rigid": {...}, "scaled": {...}}.
+nlohmann::json dense_fit(const std::string& grid, const std::string& carmen, int every, const Pose2& initial);
 int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
 
 }  // namespace echoloc

@@ -3,9 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "data/carmen.h"
+#include "data/laser_points.h"
 #include "maps/feature_map.h"
 #include "maps/grid.h"
 #include "maps/grid_extract.h"
+#include "relocation/grid_fit.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -39,6 +42,27 @@ int map_rasterize(const std::vector<std::string>& args, Context& ctx) {
   ctx.out << j.dump() << "\n";
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
+}
+
+nlohmann::json dense_fit(const std::string& grid_path, const std::string& carmen, int every, const Pose2& initial) {
+  const GridRead grid = read_grid(grid_path);
+  const CarmenLog log = read_carmen(carmen);
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t k = 0; k < log.scans.size(); k += std::size_t(every)) {
+    const ScanPoints s = laser_points(log.scans[k], log.scans[k].pose, 0.05, 20.0);
+    points.insert(points.end(), s.points.begin(), s.points.end());
+  }
+  nlohmann::ordered_json out;
+  for (const bool scaled : {false, true}) {
+    GridFitConfig c;
+    c.fit_scale = scaled;
+    const GridFit f = fit_grid(grid.grid, points, initial, c);
+    out[scaled ? "scaled" : "rigid"] = {
+        {"x", f.pose.x},      {"y", f.pose.y},      {"theta", f.pose.theta},
+        {"scale", f.scale},   {"rms", f.rms},       {"pairs", f.pairs},
+        {"points", f.points}, {"rounds", f.rounds}, {"resolution", grid.grid.resolution * f.scale}};
+  }
+  return out;
 }
 
 }  // namespace echoloc

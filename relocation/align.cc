@@ -196,7 +196,7 @@ std::vector<int> distinctive(const std::vector<Item>& items, int m) {
   if (m <= 0 || m >= int(items.size())) return all;
   const auto rank = [&](int k) {
     const Item& it = items[k];
-    return it.type == TargetType::Cylinder ? 0 : it.type == TargetType::Corner ? 1 : it.plane() ? 2 : 3;
+    return it.plane() ? 0 : it.type == TargetType::Corner ? 1 : it.type == TargetType::Cylinder ? 2 : 3;
   };
   std::stable_sort(all.begin(), all.end(), [&](int u, int v) {
     if (rank(u) != rank(v)) return rank(u) < rank(v);
