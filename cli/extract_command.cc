@@ -72,13 +72,11 @@ double peak_mb() {
 }
 
 // --grid: a map_server grid scanned by a virtual laser (maps/grid_extract.h).
-int grid_extract(const po::variables_map& vm, const std::string& out_path, double dot, const ExtractConfig& c,
+int grid_extract(const po::variables_map& vm, const std::string& out_path, double dot, GridExtractConfig gc,
                  Context& ctx) {
   const std::string in_path = vm["grid"].as<std::string>();
   const auto started = std::chrono::steady_clock::now();
   const GridRead read = read_grid(in_path);
-  GridExtractConfig gc;
-  gc.extract = c;
   GridExtraction ex = extract_grid(read.grid, gc);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   ex.map.name = vm.count("name") ? vm["name"].as<std::string>() : std::filesystem::path(in_path).filename().string();
@@ -130,6 +128,8 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   double min_range = 0.05, max_range = 20.0, break_distance = -1.0, dot = 0.1;
   double merge_angle_deg = c.merge_angle / ExtractConfig::kDeg;
   int track = 10;
+  GridExtractConfig gc;
+  double beam_step_deg = gc.beam_step / GridExtractConfig::kDeg;
   po::options_description desc("echoloc map extract");
   // clang-format off
   desc.add_options()("carmen", po::value<std::string>(), "CARMEN laser log (plain or .gz), poses taken as true")
@@ -143,6 +143,8 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("offset", po::value(&sel.offset)->default_value(sel.offset), "... starting at this one")
       ("min-range", po::value(&min_range)->default_value(min_range), "metres: laser readings at or below are ignored")
       ("max-range", po::value(&max_range)->default_value(max_range), "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
+      ("pose-spacing", po::value(&gc.pose_spacing)->default_value(gc.pose_spacing), "--grid: metres between the virtual laser's poses")
+      ("beam-step-deg", po::value(&beam_step_deg)->default_value(beam_step_deg), "--grid: degrees between the virtual laser's beams")
       ("track", po::value(&track)->default_value(track), "--log: frames per scan of one sensor")
       ("break-distance", po::value(&break_distance), "metres: gap that starts a new cluster (default 0.10; --log: 0.5)")
       ("split-tolerance", po::value(&c.scan.split_tolerance)->default_value(c.scan.split_tolerance), "metres: split a piece where a point is farther from its chord")
@@ -171,7 +173,11 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   if (!(dot > 0.0)) throw UsageError("--svg-dot must be positive");
   c.merge_angle = merge_angle_deg * ExtractConfig::kDeg;
   const std::string out_path = required(vm, "out");
-  if (vm.count("grid")) return grid_extract(vm, out_path, dot, c, ctx);
+  if (vm.count("grid")) {
+    gc.extract = c;
+    gc.beam_step = beam_step_deg * GridExtractConfig::kDeg;
+    return grid_extract(vm, out_path, dot, gc, ctx);
+  }
   const std::string in_path = vm.count("carmen") ? vm["carmen"].as<std::string>() : vm["log"].as<std::string>();
   c.scan.break_distance = break_distance >= 0.0 ? break_distance : vm.count("log") ? 0.5 : c.scan.break_distance;
 
