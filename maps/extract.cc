@@ -12,6 +12,7 @@
 #include "maps/derive.h"
 #include "maps/point_evidence.h"
 #include "maps/segment_grid.h"
+#include "maps/wall_index.h"
 #include "maps/wall_merge.h"
 
 namespace echoloc {
@@ -70,25 +71,10 @@ void add_circle(std::vector<Cylinder>& cylinders, SegmentGrid& grid, const Circl
 
 // Step 8: points within fit_distance of a wall or cylinder of the map.
 std::size_t explained_points(std::span<const ScanPoints> scans, const FeatureMap& map, double tolerance) {
-  SegmentGrid grid(kExtractCell);
-  for (int i = 0; i < int(map.features.size()); ++i) {
-    const Target& t = map.features[i].target;
-    if (t.type == TargetType::Plane) grid.insert_segment(i, t.a, t.b);
-    if (t.type == TargetType::Cylinder) grid.insert_box(i, grown(Eigen::AlignedBox2d(t.a, t.a), t.radius));
-  }
+  const WallIndex index(map, kExtractCell);
   std::size_t explained = 0;
   for (const ScanPoints& scan : scans)
-    for (const Eigen::Vector2d& p : scan.points) {
-      bool hit = false;
-      grid.visit(Eigen::AlignedBox2d(p, p), [&](int i) {
-        if (hit) return;
-        const Target& t = map.features[i].target;
-        const double d =
-            t.type == TargetType::Plane ? point_segment_distance(p, t.a, t.b) : std::abs((p - t.a).norm() - t.radius);
-        hit = d <= tolerance;
-      });
-      explained += hit;
-    }
+    for (const Eigen::Vector2d& p : scan.points) explained += index.near(p, tolerance);
   return explained;
 }
 

@@ -163,6 +163,8 @@ GridRead read_grid(const std::string& yaml_path, const GridLimits& limits, const
   grid.resolution = finite_number(doc["resolution"], "resolution", src);
   if (!(grid.resolution > 0.0))
     throw InputError(src + "\"resolution\" = " + number(grid.resolution) + " must be positive");
+  if (grid.resolution < 1e-4 || grid.resolution > 100.0)
+    throw InputError(src + "\"resolution\" = " + number(grid.resolution) + " is outside [0.0001, 100] metres per cell");
   if (const YAML::Node o = doc["origin"]) {
     if (!o.IsSequence() || o.size() != 3) throw InputError(src + "\"origin\" must be [x, y, yaw]");
     grid.origin = {finite_number(o[0], "origin", src), finite_number(o[1], "origin", src),

@@ -10,7 +10,7 @@
 #include "geometry/distances.h"
 #include "geometry/errors.h"
 #include "maps/free_space.h"
-#include "maps/segment_grid.h"
+#include "maps/wall_index.h"
 
 namespace echoloc {
 namespace {
@@ -100,8 +100,9 @@ std::vector<std::uint16_t> clearance(const OccupancyGrid& grid) {
 // Step 2: the laser poses, in cells (centres).
 std::vector<Eigen::Vector2i> scan_poses(const OccupancyGrid& grid, const GridExtractConfig& c) {
   const std::vector<std::uint16_t> d = clearance(grid);
-  const int block = std::max(1, int(std::lround(c.pose_spacing / grid.resolution)));
-  const double need = 3.0 * (c.min_clearance / grid.resolution + 0.5);
+  const int block =
+      int(std::clamp(std::round(c.pose_spacing / grid.resolution), 1.0, double(std::max(grid.width, grid.height))));
+  const double need = std::min(65535.0, 3.0 * (c.min_clearance / grid.resolution + 0.5));
   std::vector<Eigen::Vector2i> poses;
   for (int bj = 0; bj < grid.height; bj += block)
     for (int bi = 0; bi < grid.width; bi += block) {
@@ -278,13 +279,7 @@ GridExtraction extract_grid(const OccupancyGrid& grid, const GridExtractConfig& 
 
 std::pair<std::size_t, std::size_t> boundary_coverage(const OccupancyGrid& grid, const FeatureMap& map,
                                                       double distance) {
-  SegmentGrid index(1.0);
-  for (int i = 0; i < int(map.features.size()); ++i) {
-    const Target& t = map.features[i].target;
-    if (t.type == TargetType::Plane) index.insert_segment(i, t.a, t.b);
-    if (t.type == TargetType::Cylinder)
-      index.insert_box(i, Eigen::AlignedBox2d(t.a.array() - t.radius, t.a.array() + t.radius));
-  }
+  const WallIndex index(map);
   std::size_t boundary = 0, covered = 0;
   for (int j = 0; j < grid.height; ++j)
     for (int i = 0; i < grid.width; ++i) {
@@ -293,16 +288,7 @@ std::pair<std::size_t, std::size_t> boundary_coverage(const OccupancyGrid& grid,
           grid.at(i, j + 1) != Cell::Free)
         continue;
       ++boundary;
-      const Eigen::Vector2d p = grid.centre(i, j);
-      bool hit = false;
-      index.visit(Eigen::AlignedBox2d(p, p), [&](int k) {
-        if (hit) return;
-        const Target& t = map.features[k].target;
-        const double d =
-            t.type == TargetType::Plane ? point_segment_distance(p, t.a, t.b) : std::abs((p - t.a).norm() - t.radius);
-        hit = d <= distance;
-      });
-      covered += hit;
+      covered += index.near(grid.centre(i, j), distance);
     }
   return {boundary, covered};
 }
