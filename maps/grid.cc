@@ -139,9 +139,12 @@ double finite_number(const YAML::Node& node, const std::string& key, const std::
   return v;
 }
 
-}  // namespace
-
-GridRead read_grid(const std::string& yaml_path, const GridLimits& limits, const GridReadConfig& config) {
+// The YAML's fields into `out` (resolution, origin, thresholds); the image's name, negate, mode.
+struct Fields {
+  std::string image, mode = "trinary";
+  bool negate = false;
+};
+Fields read_fields(const std::string& yaml_path, const GridLimits& limits, GridRead& out) {
   const std::string src = yaml_path + ": ";
   const std::string text = slurp(yaml_path, std::min<std::size_t>(limits.max_file_bytes, 1u << 20), src);
   YAML::Node doc;
@@ -157,7 +160,6 @@ GridRead read_grid(const std::string& yaml_path, const GridLimits& limits, const
   const std::string image = doc["image"].as<std::string>();
   if (image.empty()) throw InputError(src + "\"image\" is empty");
 
-  GridRead out;
   OccupancyGrid& grid = out.grid;
   GridReport& report = out.report;
   grid.resolution = finite_number(doc["resolution"], "resolution", src);
@@ -186,13 +188,15 @@ GridRead read_grid(const std::string& yaml_path, const GridLimits& limits, const
   if (const YAML::Node m = doc["mode"]) mode = as<std::string>(m, "mode", src, "trinary, scale or raw");
   if (mode != "trinary" && mode != "scale" && mode != "raw")
     throw InputError(src + "\"mode\" '" + mode + "' is not supported (expected trinary, scale or raw)");
+  return {image, mode, negate};
+}
 
-  const fs::path image_path =
-      fs::path(image).is_absolute() ? fs::path(image) : fs::path(yaml_path).parent_path() / image;
-  report.image = image_path.string();
-  const std::string isrc = src + "image '" + image + "': ";
-  const Grey grey = decode_image(slurp(image_path.string(), limits.max_file_bytes, isrc), limits, isrc);
-
+// The cells from the grey image by the thresholds (and the grey-wall decision, above).
+void classify(const Grey& grey, const Fields& f, const GridReadConfig& config, GridRead& out) {
+  OccupancyGrid& grid = out.grid;
+  GridReport& report = out.report;
+  const std::string& mode = f.mode;
+  const bool negate = f.negate;
   // Occupancy of each grey value, and the histogram the grey-wall decision reads.
   std::array<double, 256> p{};
   for (int v = 0; v < 256; ++v)
@@ -242,6 +246,22 @@ GridRead read_grid(const std::string& yaml_path, const GridLimits& limits, const
       << number(report.free_thresh) << ")";
   }
   report.decision = d.str();
+}
+
+}  // namespace
+
+GridRead read_grid(const std::string& yaml_path, const GridLimits& limits, const GridReadConfig& config) {
+  const std::string src = yaml_path + ": ";
+  GridRead out;
+  const Fields f = read_fields(yaml_path, limits, out);
+  const std::string& image = f.image;
+  const fs::path image_path =
+      fs::path(image).is_absolute() ? fs::path(image) : fs::path(yaml_path).parent_path() / image;
+  out.report.image = image_path.string();
+  const std::string isrc = src + "image '" + image + "': ";
+  const Grey grey = decode_image(slurp(image_path.string(), limits.max_file_bytes, isrc), limits, isrc);
+
+  classify(grey, f, config, out);
   return out;
 }
 

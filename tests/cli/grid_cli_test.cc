@@ -2,11 +2,9 @@
 // written as a map_server grid (YAML + PGM) and extracted again, the figures printed as one JSON
 // line, and bad usage failing with one line on stderr (exit 2; bad grids, exit 1, are the
 // grid-* rows of tests/data/bad/, run by cli_test.cc).
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -14,6 +12,7 @@
 
 #include "maps/feature_map.h"
 #include "maps/grid.h"
+#include "support/scratch.h"
 #include "support/subprocess.h"
 
 namespace echoloc {
@@ -22,14 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ProcessOutcome;
 
-fs::path scratch(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("echoloc-grid-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_path(name); }
 
 ProcessOutcome run(const std::vector<std::string>& args) {
   return testing::run_process(ECHOLOC_BINARY, args, std::chrono::seconds(60));
@@ -70,11 +62,7 @@ TEST(GridCli, BadUsage) {
             "--resolution"},
            {{"map", "rasterize", "--map", map, "--resolution", "0.05"}, "--out"},
        }) {
-    const ProcessOutcome r = run(args);
-    ASSERT_TRUE(r.exited) << r;
-    EXPECT_EQ(r.code, 2) << r;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
-    EXPECT_NE(r.err.find(mentions), std::string::npos) << r;
+    testing::expect_failure(run(args), 2, mentions);
   }
 }
 

@@ -17,6 +17,7 @@
 #include "maps/environments.h"
 #include "maps/grid_extract.h"
 #include "support/bad_inputs.h"
+#include "support/scratch.h"
 
 namespace echoloc {
 namespace {
@@ -24,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("echoloc-grid-test-" + std::to_string(::getpid()));
+  const fs::path dir = testing::scratch_path("grids");
   fs::create_directories(dir);
   return dir;
 }
