@@ -64,6 +64,13 @@ std::vector<ScanPoints> sonar_scans(const SonarLog& log, const std::string& path
   return out;
 }
 
+// The map's features counted by type into j: "planes", "corners", "edges", "cylinders".
+void count_types(const FeatureMap& map, nlohmann::ordered_json& j) {
+  std::map<std::string, int> types;
+  for (const Feature& f : map.features) ++types[to_string(f.target.type)];
+  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
+}
+
 // Peak resident memory of this process so far (VmHWM), in MB; -1 where /proc is absent.
 double peak_mb() {
   std::ifstream status("/proc/self/status");
@@ -94,8 +101,6 @@ int grid_extract(const po::variables_map& vm, const std::string& out_path, doubl
     if (!(svg << map_svg(ex.map, std::span(&occupied, 1), dot)) || !svg.flush())
       throw InputError(svg_path + ": write failed");
   }
-  std::map<std::string, int> types;
-  for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
   const GridExtractStats& s = ex.stats;
   const GridReport& r = read.report;
   nlohmann::ordered_json j{{"map", out_path},
@@ -111,7 +116,7 @@ int grid_extract(const po::variables_map& vm, const std::string& out_path, doubl
                            {"walls_kept", s.extract.walls_kept},
                            {"frontier_edges_dropped", s.frontier_edges},
                            {"features", ex.map.features.size()}};
-  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
+  count_types(ex.map, j);
   j["boundary_cells"] = s.boundary_cells;
   j["coverage"] = s.coverage();
   j["elapsed_ms"] = ms;
@@ -123,8 +128,6 @@ int grid_extract(const po::variables_map& vm, const std::string& out_path, doubl
 
 // What `map extract` prints: the extraction's counts, by feature type, and how much it explained.
 nlohmann::ordered_json figures(const Extraction& ex, const ExtractConfig& c, const std::string& out_path, double ms) {
-  std::map<std::string, int> types;
-  for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
   const ExtractStats& s = ex.stats;
   nlohmann::ordered_json j{{"map", out_path},
                            {"scans", s.scans},
@@ -135,7 +138,7 @@ nlohmann::ordered_json figures(const Extraction& ex, const ExtractConfig& c, con
                            {"walls_kept", s.walls_kept},
                            {"cylinders_merged", s.cylinders_merged},
                            {"features", ex.map.features.size()}};
-  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
+  count_types(ex.map, j);
   j["fit_distance"] = c.fit_distance;
   j["explained"] = s.explained_fraction();
   j["elapsed_ms"] = ms;
