@@ -122,18 +122,21 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
   const bool is_config = f.file.rfind("config-", 0) == 0;
-  ASSERT_TRUE(is_map || is_result || is_config || f.file.rfind("log-", 0) == 0) << f.file;
+  const bool is_grid = f.file.rfind("grid-", 0) == 0;  // map_server grids through map extract --grid
+  ASSERT_TRUE(is_map || is_result || is_config || is_grid || f.file.rfind("log-", 0) == 0) << f.file;
   std::vector<std::string> args =
-      is_result ? std::vector<std::string>{"render",
-                                           "--map",
-                                           kGoodMap,
-                                           "--result",
-                                           path,
-                                           "--out",
-                                           (scratch() / "bad result.svg").string()}
-                : std::vector<std::string>{
-                      "relocate", "--map", is_map ? path : kGoodMap, "--log", is_map || is_config ? kGoodLog : path,
-                      "--frame",  "0"};
+      is_grid
+          ? std::vector<std::string>{"map", "extract", "--grid", path, "--out", (scratch() / "bad grid.json").string()}
+      : is_result ? std::vector<std::string>{"render",
+                                             "--map",
+                                             kGoodMap,
+                                             "--result",
+                                             path,
+                                             "--out",
+                                             (scratch() / "bad result.svg").string()}
+                  : std::vector<std::string>{
+                        "relocate", "--map", is_map ? path : kGoodMap, "--log", is_map || is_config ? kGoodLog : path,
+                        "--frame",  "0"};
   if (is_config) args.insert(args.end(), {"--config", path});
   const Outcome r = run_echoloc(args);
   expect_one_line_failure(r);
