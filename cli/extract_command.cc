@@ -21,8 +21,10 @@ namespace po = boost::program_options;
 namespace {
 
 struct Selection {
-  int every = 1, offset = 0;
-  bool takes(std::size_t k) const { return k >= std::size_t(offset) && (k - offset) % every == 0; }
+  int every = 1, offset = 0, last = -1;  // last -1: to the end
+  bool takes(std::size_t k) const {
+    return k >= std::size_t(offset) && (last < 0 || k <= std::size_t(last)) && (k - offset) % every == 0;
+  }
 };
 
 // Each laser scan: its points in the map frame, seen from the laser (data/laser_points.h).
@@ -103,6 +105,7 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
       ("svg-dot", defaulted(&dot), "SVG: metres per drawn point (one dot per square)")
       ("every", defaulted(&sel.every), "use every N-th scan (frame) ...")
       ("offset", defaulted(&sel.offset), "... starting at this one")
+      ("last", defaulted(&sel.last), "... up to this one (-1: the last; a map of a drive's first half for a later visit)")
       ("min-range", defaulted(&min_range), "metres: laser readings at or below are ignored")
       ("max-range", defaulted(&max_range),
        "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
