@@ -53,6 +53,14 @@ bool same_place(const Pose2& a, const Pose2& b, const TrackConfig& c) {
   return std::hypot(a.x - b.x, a.y - b.y) <= c.merge_xy && std::abs(wrap_angle(a.theta - b.theta)) <= c.merge_theta;
 }
 
+// Whether a belief is sure enough to be called a lock: three standard deviations inside the
+// bound past which a locked frame is false (1 m, 10 deg; TrackConfig::lock_sigma).
+bool sure(const PoseBelief& b, const TrackConfig& c) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(b.cov.topLeftCorner<2, 2>());
+  return std::sqrt(std::max(xy.eigenvalues().maxCoeff(), 0.0)) <= c.lock_sigma.x() &&
+         std::sqrt(std::max(b.cov(2, 2), 0.0)) <= c.lock_sigma.y();
+}
+
 double cpu_ms() { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void push_fit(std::deque<double>& fit, double value, int frames) {
@@ -205,7 +213,8 @@ class Tracker {
     const bool was_this = locked_before && locked_by_[i - 1] == b.id;
     const double margin = was_this ? config_.unlock_margin : config_.lock_margin;
     const bool consistent = b.recent_fit() >= -config_.fit_margin;
-    const bool locks = consistent && b.score - rival >= margin && (was_this || b.confirmed >= 1);
+    const bool locks =
+        consistent && sure(b.belief(), config_) && b.score - rival >= margin && (was_this || b.confirmed >= 1);
     status_[i] = locks ? TrackStatus::Locked : TrackStatus::Ambiguous;
     if (locks) {
       locked_by_[i] = b.id;
@@ -281,7 +290,7 @@ class Tracker {
         return same_place(o.belief.pose, chosen.belief.pose, config_);
       });
       f.pose = chosen.belief.pose;
-      if (agree) {
+      if (agree && sure(chosen.belief, config_)) {
         f.status = TrackStatus::Locked;
         f.sigma = chosen.belief.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
         f.hypotheses = std::max(1, status_[i] == TrackStatus::Locked ? count_[i] : 1);
@@ -331,6 +340,7 @@ void TrackConfig::validate() const {
   if (!(birth_penalty >= 0.0) || !(prune_margin > lock_margin))
     throw ConfigError("track: birth_penalty must be >= 0 and prune_margin > lock_margin");
   if (!(fit_margin > 0.0) || fit_frames < 1) throw ConfigError("track: fit_margin > 0 and fit_frames >= 1 are needed");
+  if (!(lock_sigma.minCoeff() > 0.0)) throw ConfigError("track: lock_sigma must be > 0");
   if (!(merge_xy > 0.0 && merge_theta > 0.0)) throw ConfigError("track: merge tolerances must be > 0");
   if (max_hypotheses < 1) throw ConfigError("track: max_hypotheses must be at least 1");
 }

@@ -53,6 +53,10 @@ struct TrackConfig {
   // (docs/track.md).
   double fit_margin = 8.0;
   int fit_frames = 6;
+  // A frame is locked only where its pose is this sure (1-sigma of position along its worst
+  // axis, m; of heading, rad): three of them inside the bound past which a lock is false
+  // (1 m, 10 deg). Over ground the map does not cover, the odometry alone soon exceeds it.
+  Eigen::Vector2d lock_sigma{1.0 / 3.0, 10.0 * 3.14159265358979323846 / 180.0 / 3.0};
   double merge_xy = 0.5;  // metres and radians: hypotheses closer than both merge
   double merge_theta = 0.15;
   int max_hypotheses = 24;  // the weakest beyond these are dropped
