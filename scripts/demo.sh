@@ -20,3 +20,8 @@ for rank, s in enumerate(result["solutions"][:5], 1):
     print(f"  #{rank}: x={s['x']:.3f} y={s['y']:.3f} theta={math.degrees(s['theta']):.1f} deg  "
           f"{s['matches']} matches, rms {s['rms']*100:.1f} cm  (off by {err*100:.1f} cm, {dth:+.1f} deg)")
 PY
+
+# The whole real Intel Research Lab drive (910 frames of pseudo-sonar from its laser) tracked
+# and scored against its truth: every frame's pose and whether it is locked.
+echo
+build/bin/echoloc evaluate --track --map maps/real/intel_real.json --log data/real/intel-sonar.json --quiet
