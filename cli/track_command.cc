@@ -17,7 +17,9 @@
 #include "evaluation/track_score.h"
 #include "geometry/errors.h"
 #include "maps/feature_map.h"
+#include "maps/json_support.h"
 #include "pipeline/track.h"
+#include "report/track_svg.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -97,7 +99,8 @@ int track_command(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
-      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
+      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout")
+      ("svg", po::value<std::string>(), "also draw the tracked drive over the map into this SVG file");
   // clang-format on
   desc.add(to.describe());
   desc.add(progress_options());
@@ -120,6 +123,7 @@ int track_command(const std::vector<std::string>& args, Context& ctx) {
     file.close();
     if (std::rename((out_path + ".part").c_str(), out_path.c_str()) != 0) throw InputError(out_path + ": cannot write");
   }
+  if (vm.count("svg")) json_support::write_file(vm["svg"].as<std::string>(), track_svg(t.map, t.log, t.result));
   return 0;
 }
 

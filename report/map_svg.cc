@@ -81,6 +81,10 @@ void add_feature(pugi::xml_node root, const Target& t, double px) {
 
 }  // namespace
 
+void draw_features(pugi::xml_node root, const FeatureMap& map, double px) {
+  for (const Feature& f : map.features) add_feature(root, f.target, px);
+}
+
 std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, double dot) {
   const Eigen::AlignedBox2d box = drawn_box(map, scans);
   const double width_px = 1600.0, px = box.sizes().x() / width_px;  // metres per pixel
@@ -101,7 +105,7 @@ std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, do
             {"height", num(box.sizes().y())},
             {"fill", "white"}});
   add_laser_points(root, scans, dot, px);
-  for (const Feature& f : map.features) add_feature(root, f.target, px);
+  draw_features(root, map, px);
   // Legend, top left.
   const double size = 14.0 * px;
   svg::add_text(

@@ -5,10 +5,15 @@
 #include <span>
 #include <string>
 
+#include <pugixml.hpp>
+
 #include "maps/feature_map.h"
 #include "maps/scan_lines.h"
 
 namespace echoloc {
+
+// The map's features into an SVG in world coordinates (y flipped), `px` metres per pixel.
+void draw_features(pugi::xml_node root, const FeatureMap& map, double px);
 
 std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, double dot = 0.1);
 
