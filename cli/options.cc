@@ -34,15 +34,8 @@ po::options_description RelocationOptions::describe() {
       ("deadline-ms", po::value(&c_.deadline_ms)->default_value(c_.deadline_ms), "stop searching after this many ms, reporting \"complete\": false (0: none)")
       ("threads", po::value(&c_.threads)->default_value(c_.threads), "threads (0: all cores); the result is the same for any count")
       ("segment-method", po::value(&segment_method_)->default_value(segment_method_), "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation tree over every return)")
-      ("scan-below", po::value(&scan_below_)->default_value(scan_below_), "segments (local-map): add single frames' searches when the best aligned pose explains less than this share of the returns (0: only when none is left)")
-      ("scan-frames", po::value(&scan_frames_)->default_value(scan_frames_), "segments (local-map): search at most this many frames that way: the last, then the others with the most returns first")
-      ("scan-generators", po::value(&scan_generators_)->default_value(scan_generators_), "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
-      ("scan-by-kind", po::value(&scan_by_kind_)->default_value(scan_by_kind_), "segments (local-map): when the local map fused at least this share of a frame's returns, its search first pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
-      ("rescan-delta", po::value(&rescan_delta_)->default_value(rescan_delta_), "segments (local-map): before the whole tree, search the last frame again keeping poses within this many matches of its best (0: no second search)")
-      ("converge-rounds", po::value(&converge_rounds_)->default_value(converge_rounds_), "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this many times while their best gains returns (0: never)")
-      ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
-      ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less than this share of the returns (0: never)")
-      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
+      ("search-below", po::value(&search_below_)->default_value(search_below_), "segments (local-map): the share of the returns a right pose is expected to explain: below it (with confidence, --search-margin-sigmas) the interpretation tree searches every return, seeded with the hypotheses (0: never)")
+      ("search-margin-sigmas", po::value(&search_margin_sigmas_)->default_value(search_margin_sigmas_), "segments (local-map): Z, the confidence of the acceptance test: the best pose's share p of the n returns less Z sqrt(p (1 - p) / n) must reach --search-below, and its matches m1 exceed a rival place's m2 by Z sqrt(m1 + m2) (0: the plain share, no margin)");
   // clang-format on
   return d;
 }
@@ -80,12 +73,6 @@ SegmentConfig RelocationOptions::segment() const {
   if (segment_method_ != "local-map" && segment_method_ != "search")
     throw ConfigError("--segment-method must be local-map or search, not '" + segment_method_ + "'");
   s.use_local_map = segment_method_ == "local-map";
-  s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
-  s.scan_frames = scan_frames_;
-  s.scan_generators = scan_generators_;
-  s.scan_by_kind = scan_by_kind_;
-  s.rescan_delta = rescan_delta_;
-  s.converge_rounds = converge_rounds_;
   s.search_below = search_below_;
   s.search_margin_sigmas = search_margin_sigmas_;
   return s;

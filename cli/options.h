@@ -26,13 +26,6 @@ class RelocationOptions {
   double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, bearing_sigma_deg_ = 14.43, angle_sigma_deg_ = 1.0;
   std::string loss_ = "huber";
   std::string segment_method_ = "local-map";
-  bool no_scan_hypotheses_ = false;
-  double scan_below_ = SegmentConfig{}.scan_below;
-  int scan_frames_ = SegmentConfig{}.scan_frames;
-  int scan_generators_ = SegmentConfig{}.scan_generators;
-  double scan_by_kind_ = SegmentConfig{}.scan_by_kind;
-  int rescan_delta_ = SegmentConfig{}.rescan_delta;
-  int converge_rounds_ = SegmentConfig{}.converge_rounds;
   double search_below_ = SegmentConfig{}.search_below;
   double search_margin_sigmas_ = SegmentConfig{}.search_margin_sigmas;
 };

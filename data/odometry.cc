@@ -1,5 +1,6 @@
 #include "data/odometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -60,6 +61,15 @@ Pose2 measure_increment(const Pose2& delta, const OdometryConfig& c, std::mt1993
   const double r2_m =
       rot2 * (1.0 + c.rotation_scale) + bias + std::sqrt(rv * std::abs(rot2) + half_heading_var) * v.normal(4);
   return {t_m * std::cos(r1_m), t_m * std::sin(r1_m), wrap_angle(r1_m + r2_m)};
+}
+
+CarriedSigma carried_sigma(const OdometryConfig& c, double travelled) {
+  const double L = std::max(0.0, travelled);
+  const double st = c.translation_sigma, sh = c.heading_sigma_per_metre;
+  const double along = st * st * L + std::pow(c.translation_scale * L, 2);
+  const double lateral = sh * sh * L * L * L / 3.0 + std::pow(0.5 * c.curvature_bias * L * L, 2);
+  const double heading = sh * sh * L + std::pow(c.curvature_bias * L, 2);
+  return {std::sqrt(along + lateral), std::sqrt(heading)};
 }
 
 std::vector<Pose2> integrate_odometry(std::span<const Pose2> truth, const OdometryConfig& config,

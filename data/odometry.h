@@ -44,6 +44,27 @@ struct OdometryConfig {
 // Draws exactly one number from rng. Throws ConfigError on a negative sigma.
 Pose2 measure_increment(const Pose2& delta, const OdometryConfig& config, std::mt19937_64& rng);
 
+// The uncertainty this model gives a pose carried by `travelled` metres of odometry, relative
+// to the pose it is carried into (one standard deviation; see docs/segments.md). A segment's
+// return knows only its path length L (data/observations.h: `travelled`), not the turns, so the
+// path is taken as straight. With l the distance driven from the carried frame, the heading
+// error is a random walk plus the curvature bias, theta(l) = sigma_h W(l) + b l, and the
+// lateral offset it makes is y(L) = int_0^L theta(l) dl, of variance sigma_h^2 L^3 / 3
+// (E[W(l) W(l')] = min(l, l')) and systematic part b L^2 / 2; the distance error is
+// sigma_t sqrt(L) and s L (translation_scale). The systematic errors are unknown in sign (a real
+// robot's calibration is), so each counts as one more standard deviation:
+//   position^2 = sigma_t^2 L + (s L)^2 + sigma_h^2 L^3 / 3 + (b L^2 / 2)^2
+//   heading^2  = sigma_h^2 L + (b L)^2
+// position is the sum of the along-track and lateral variances: a bound on the variance of the
+// offset along any direction (a range residual is the offset along a wall's normal or the line
+// to a point). With the defaults: 1.3 cm after 1 m, 7 cm after 5 m, 22 cm after 10 m, 66 cm
+// after 20 m, 2.2 m after 40 m.
+struct CarriedSigma {
+  double position = 0.0;  // metres
+  double heading = 0.0;   // radians
+};
+CarriedSigma carried_sigma(const OdometryConfig& config, double travelled);
+
 // Odometry poses for the true poses: the start pose (see start_at_truth), then each frame the
 // previous odometry pose composed with the measured increment. Draws truth.size() - 1 numbers.
 std::vector<Pose2> integrate_odometry(std::span<const Pose2> truth, const OdometryConfig& config, std::mt19937_64& rng);

@@ -34,26 +34,35 @@ nlohmann::json result_json(int first, int last, const RelocationResult& result, 
         j["feature_id"] = id_json(map.features[m.target].id);
       matched.push_back(std::move(j));
     }
-    solutions.push_back({{"x", rounded(s.pose.x, 1e6)},
-                         {"y", rounded(s.pose.y, 1e6)},
-                         {"theta", rounded(s.pose.theta, 1e6)},
-                         {"matches", s.matches},
-                         {"rms", rounded(s.rms, 1e6)},
-                         {"cluster_size", s.cluster_size},
-                         {"matched", std::move(matched)}});
+    nlohmann::json solution{{"x", rounded(s.pose.x, 1e6)},         {"y", rounded(s.pose.y, 1e6)},
+                            {"theta", rounded(s.pose.theta, 1e6)}, {"matches", s.matches},
+                            {"rms", rounded(s.rms, 1e6)},          {"cluster_size", s.cluster_size},
+                            {"matched", std::move(matched)}};
+    if (!s.trajectory.empty()) {
+      nlohmann::json keyframes = nlohmann::json::array();
+      for (const KeyframePose& k : s.trajectory)
+        keyframes.push_back({{"travelled", rounded(k.travelled, 1e6)},
+                             {"x", rounded(k.pose.x, 1e6)},
+                             {"y", rounded(k.pose.y, 1e6)},
+                             {"theta", rounded(k.pose.theta, 1e6)}});
+      solution["trajectory"] = std::move(keyframes);
+    }
+    solutions.push_back(std::move(solution));
   }
   const SearchStats& st = result.stats;
-  return {{"first", first},
-          {"last", last},
-          {"solutions", std::move(solutions)},
-          {"elapsed_ms", rounded(elapsed_ms, 1e3)},
-          {"complete", result.complete},
-          {"stats",
-           {{"pairings", st.pairings},
-            {"constraint_passed", st.constraint_passed},
-            {"trial_poses", st.trial_poses},
-            {"feasible_poses", st.feasible_poses},
-            {"refined", st.refined}}}};
+  nlohmann::json out{{"first", first},
+                     {"last", last},
+                     {"solutions", std::move(solutions)},
+                     {"elapsed_ms", rounded(elapsed_ms, 1e3)},
+                     {"complete", result.complete},
+                     {"stats",
+                      {{"pairings", st.pairings},
+                       {"constraint_passed", st.constraint_passed},
+                       {"trial_poses", st.trial_poses},
+                       {"feasible_poses", st.feasible_poses},
+                       {"refined", st.refined}}}};
+  if (result.ambiguous) out["ambiguous"] = true;
+  return out;
 }
 
 }  // namespace echoloc

@@ -2,35 +2,57 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <map>
+#include <cstdlib>
 #include <optional>
 #include <vector>
 
+#include "data/odometry.h"
 #include "geometry/errors.h"
 #include "local_mapping/local_map.h"
+#include "relocation/trajectory.h"
 
 namespace echoloc {
 namespace {
+
+// The constants of the sources and of the acceptance test (docs/segments.md says what measured
+// each).
+// The share a right pose is expected to explain, less Z sigmas, to end after the alignment alone:
+// on the simulated drives the truth explains 77-88 % of a 10-frame window (150-200 returns) and
+// the wrong places the local map proposes 50-69 %; 0.77 - 2 sqrt(0.77 0.23 / 170) = 0.70.
+constexpr double kCheapShare = 0.7;
+// The last frame's search as a hypothesis generator pairs its first 6 returns (spread round the
+// ring) only: on the simulated drives that cut building5's instructions by 11-34 % and the
+// corridor's by 3-39 % with the same top-1 successes (4: building5 at 10 frames cost 7 times
+// more).
+constexpr int kScanGenerators = 6;
+// ... first pairing each return only with faces of the kind the local map fused it into, when it
+// fused at least this share of the frame's returns (measured: -33 % instructions on the corridor
+// at 10 frames, every window's top-1 the same).
+constexpr double kScanByKind = 0.6;
+// The last frame's exhaustive search keeps every pose within this many matches of its best: a
+// sparse frame's best is often a look-alike, and the segment's returns pick the truth among the
+// near-best (the corridor's window of frames 100-119: 6.8 s of whole tree became 0.2 s).
+constexpr int kRescanDelta = 1;
+// Verification again from the refined poses, while that gains returns: a pose whose heading is a
+// little off gains as a segment's far vantage points come within their gates (the corridor's
+// window 700-739: 35 s of whole tree became 0.1 s).
+constexpr int kConvergeRounds = 3;
+// The best solutions refined as trajectories (relocation/trajectory.h), a keyframe a metre.
+constexpr int kTrajectories = 3;
+constexpr double kKeyframeSpacing = 1.0;
+
+void check(const SegmentConfig& segment) {
+  if (!(segment.search_below >= 0.0 && segment.search_below <= 1.0))
+    throw ConfigError("search_below must be a share of the returns, between 0 and 1");
+  if (!(segment.search_margin_sigmas >= 0.0 && segment.search_margin_sigmas <= 10.0))
+    throw ConfigError("search_margin_sigmas must be between 0 and 10");
+}
 
 SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) {
   segment.local_map.beta = config.beta;
   segment.local_map.max_range = std::min(segment.local_map.max_range, config.max_range);
   segment.local_map.validate();
-  for (const auto& [name, share] :
-       {std::pair{"scan_below", segment.scan_below}, {"search_below", segment.search_below}})
-    if (!(share >= 0.0 && share <= 1.0))
-      throw ConfigError(std::string(name) + " must be a share of the returns, between 0 and 1");
-  if (segment.scan_frames < 0) throw ConfigError("scan_frames must be zero or more");
-  if (segment.rescan_delta < 0) throw ConfigError("rescan_delta must be zero or more");
-  if (!(segment.scan_by_kind >= 0.0))
-    throw ConfigError("scan_by_kind must be a share of the returns, 0 or more (above 1: never)");
-  if (segment.scan_generators != 0 && (segment.scan_generators < 2 || segment.scan_generators > 1000))
-    throw ConfigError("scan_generators must be 0 or between 2 and 1000");
-  if (segment.converge_rounds < 0 || segment.converge_rounds > 100)
-    throw ConfigError("converge_rounds must be between 0 and 100");
-  if (!(segment.search_margin_sigmas >= 0.0 && segment.search_margin_sigmas <= 10.0))
-    throw ConfigError("search_margin_sigmas must be between 0 and 10");
+  check(segment);
   return segment;
 }
 
@@ -39,17 +61,14 @@ bool one_frame(std::span<const Observation> observations) {
                      [&](const Observation& o) { return o.frame == observations.front().frame; });
 }
 
-// The indices of the observations of up to `count` frames: the last frame's, then the
-// others' with the most returns first (among equals, the later frame: its returns carry the
-// least odometry).
-std::vector<std::vector<int>> scan_frames(std::span<const Observation> observations, int count) {
-  std::map<int, std::vector<int>, std::greater<>> by_frame;
-  for (int k = 0; k < static_cast<int>(observations.size()); ++k) by_frame[observations[k].frame].push_back(k);
-  std::vector<std::vector<int>> frames;
-  for (auto& [frame, indices] : by_frame) frames.push_back(std::move(indices));
-  std::stable_sort(frames.begin() + 1, frames.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
-  frames.resize(std::min<std::size_t>(frames.size(), std::max(0, count)));
-  return frames;
+// The indices of the last frame's observations.
+std::vector<int> last_frame(std::span<const Observation> observations) {
+  int last = observations.front().frame;
+  for (const Observation& o : observations) last = std::max(last, o.frame);
+  std::vector<int> indices;
+  for (int k = 0; k < static_cast<int>(observations.size()); ++k)
+    if (observations[k].frame == last) indices.push_back(k);
+  return indices;
 }
 
 using Heard = Relocator::TreeOptions::Heard;
@@ -82,11 +101,9 @@ SegmentRelocator::SegmentRelocator(const FeatureMap& map, const RelocationConfig
 
 RelocationResult SegmentRelocator::relocate(std::span<const Observation> observations) const {
   if (!segment_.use_local_map || one_frame(observations)) return relocator_.relocate(observations);
-  // One deadline for the whole segment: the searches of stages 2 and 3 share what is left.
+  const RelocationConfig& config = relocator_.config();
+  // One deadline for the whole segment: the sources share what is left.
   const Relocator::Clock::time_point until = relocator_.deadline(Relocator::Clock::now());
-  const auto explains = [&](const RelocationResult& r, double share) {
-    return !r.solutions.empty() && r.solutions.front().matches >= share * static_cast<double>(observations.size());
-  };
   SearchStats stats;
   bool complete = true;
   const auto tally = [&](const RelocationResult& r) {
@@ -97,8 +114,39 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     complete = complete && Relocator::Clock::now() < until;
     return complete;
   };
-  // Stage 1: hypotheses from the local map aligned with the global one, verified by every
-  // return of the segment.
+  const double n = static_cast<double>(observations.size()), z = segment_.search_margin_sigmas;
+  // A rival is a solution at another place: beyond the clustering tolerances and what the
+  // segment's odometry may have moved its returns (three sigma of its longest carry).
+  double longest = 0.0;
+  for (const Observation& o : observations) longest = std::max(longest, o.travelled);
+  const CarriedSigma carried = carried_sigma(config.odometry, longest);
+  const auto elsewhere = [&](const Pose2& a, const Pose2& b) {
+    return std::hypot(a.x - b.x, a.y - b.y) > 2.0 * config.cluster_xy + 3.0 * carried.position ||
+           std::abs(wrap_angle(a.theta - b.theta)) > 2.0 * config.cluster_theta + 3.0 * carried.heading;
+  };
+  // The acceptance test (segment_relocation.h): the best explains `share` with confidence, and no
+  // rival comes within Z sigmas of it.
+  const auto explains = [&](const RelocationResult& r, double share) {
+    if (r.solutions.empty()) return false;
+    const double p = r.solutions.front().matches / n;
+    return p - z * std::sqrt(p * (1.0 - p) / n) >= share;
+  };
+  // The best solution elsewhere than the best, among the result's and every verified pose's own
+  // (the result keeps only those within Delta of its best).
+  const auto rival = [&](const RelocationResult& r, const Relocator::Verified& verified) -> const Solution* {
+    if (r.solutions.empty()) return nullptr;
+    const Solution* found = nullptr;
+    const auto consider = [&](const Solution& s) {
+      if (elsewhere(s.pose, r.solutions.front().pose) && (found == nullptr || s.matches > found->matches)) found = &s;
+    };
+    for (const Solution& s : r.solutions) consider(s);
+    for (const auto& list : verified.solutions)
+      for (const Solution& s : list) consider(s);
+    return found;
+  };
+  const auto accepted = [&](const RelocationResult& r, double share) { return explains(r, share); };
+
+  // Source 1: hypotheses from the local map aligned with the global one.
   std::vector<Pose2> poses;
   const LocalMap local = build_local_map(observations, segment_.local_map);
   if (local.features.size() >= 2) {
@@ -107,12 +155,33 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     tally(aligned);
   }
   Relocator::Verified verified;  // each pose of `poses` is verified once
-  RelocationResult result = relocator_.verify(observations, poses, segment_.heading_tolerance, verified);
-  // Stage 2: too little explained, so the interpretation tree over one frame's returns (a
-  // single scan, carried into the last frame like every return) adds its poses, verified with
-  // the others; the last frame, then the fullest others, until enough is explained.
+  RelocationResult result;
+  // Every pose so far verified by every return, then again from the refined poses while that gains.
+  const auto verify = [&] {
+    tally(result);
+    result = relocator_.verify(observations, poses, segment_.heading_tolerance, verified);
+    for (int round = 0; round < kConvergeRounds && !result.solutions.empty() &&
+                        !accepted(result, segment_.search_below) && time_left();
+         ++round) {
+      std::vector<Pose2> refined;
+      for (const Solution& s : result.solutions) refined.push_back(s.pose);
+      RelocationResult again = relocator_.verify(observations, refined, segment_.heading_tolerance);
+      if (again.solutions.empty() || again.solutions.front().matches <= result.solutions.front().matches) {
+        tally(again);
+        break;
+      }
+      poses.insert(poses.end(), refined.begin(), refined.end());
+      tally(result);
+      result = std::move(again);
+    }
+  };
+  verify();
+
+  // Sources 2 and 3: the last frame's search (a single scan, carried into the last frame like
+  // every return) adds its poses.
+  const std::vector<int> frame = last_frame(observations);
   const std::vector<Heard> heard = heard_by_local_map(local, observations.size());
-  const auto add_scan = [&](const std::vector<int>& frame, std::optional<int> delta, int generators, bool by_kind) {
+  const auto add_scan = [&](std::optional<int> delta, int generators, bool by_kind) {
     std::vector<Observation> returns;
     std::vector<Heard> kinds;  // only for a search by kind
     for (int k : frame) {
@@ -124,71 +193,35 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     options.delta = delta;
     options.generators = generators;
     if (by_kind) options.heard = kinds;
-    const RelocationResult scan = relocator_.relocate(returns, options);
+    RelocationResult scan = relocator_.relocate(returns, options);
     tally(scan);
     for (const Solution& s : scan.solutions) poses.push_back(s.pose);
-    tally(result);
-    result = relocator_.verify(observations, poses, segment_.heading_tolerance, verified);
+    verify();
     if (result.solutions.empty()) result.solutions = scan.solutions;
     return scan;
   };
-  // Whether a frame's search found the pose best verified so far too.
-  const auto found_best = [&](const RelocationResult& scan) {
-    return std::any_of(scan.solutions.begin(), scan.solutions.end(), [&](const Solution& s) {
-      return same_place(s.pose, result.solutions.front().pose, relocator_.config());
-    });
-  };
-  // A frame's tree pairs its first scan_generators returns only: its poses are hypotheses.
-  const std::vector<std::vector<int>> frames = scan_frames(observations, segment_.scan_frames);
-  for (const std::vector<int>& frame : frames) {
-    if (explains(result, segment_.scan_below) || !time_left()) break;
-    // Where the local map fused enough of the frame's returns, its search first pairs them by
-    // what they heard: it ends stage 2 if that explains enough, or if the best pose before it
-    // is still the best and that search found it too (two sources agreeing).
+  if (!accepted(result, kCheapShare) && time_left()) {
+    // Where the local map fused most of the frame's returns, its search first pairs them by what
+    // they heard: enough if that is accepted, or if the best pose before it is still the best and
+    // that search found it too (two sources agreeing).
     const auto fused = std::count_if(frame.begin(), frame.end(), [&](int k) { return heard[k] != Heard::Any; });
-    if (static_cast<double>(fused) >= segment_.scan_by_kind * static_cast<double>(frame.size())) {
+    bool done = false;
+    if (static_cast<double>(fused) >= kScanByKind * static_cast<double>(frame.size())) {
       const bool had_best = !result.solutions.empty();
       const Pose2 best = had_best ? result.solutions.front().pose : Pose2{};
-      const RelocationResult by_kind = add_scan(frame, std::nullopt, segment_.scan_generators, true);
-      if (explains(result, segment_.scan_below) || !time_left()) break;
-      if (had_best && same_place(best, result.solutions.front().pose, relocator_.config()) && found_best(by_kind))
-        break;
+      const RelocationResult by_kind = add_scan(std::nullopt, kScanGenerators, true);
+      done = accepted(result, kCheapShare) || !time_left() ||
+             (had_best && same_place(best, result.solutions.front().pose, config) &&
+              std::any_of(by_kind.solutions.begin(), by_kind.solutions.end(), [&](const Solution& s) {
+                return same_place(s.pose, result.solutions.front().pose, config);
+              }));
     }
-    // The frame's own search found the best pose too: more frames would only confirm it.
-    if (found_best(add_scan(frame, std::nullopt, segment_.scan_generators, false))) break;
+    if (!done) add_scan(std::nullopt, kScanGenerators, false);
   }
-  // The whole tree is needed unless the best pose explains search_below of the returns with
-  // confidence (search_margin_sigmas binomial standard deviations).
-  const auto tree_needed = [&] {
-    if (segment_.search_below <= 0.0) return false;
-    if (result.solutions.empty()) return true;
-    const double n = static_cast<double>(observations.size()), p = result.solutions.front().matches / n;
-    return p - segment_.search_margin_sigmas * std::sqrt(p * (1.0 - p) / n) < segment_.search_below;
-  };
-  // Refinement stops after refine_rounds re-matches, but a segment's pose whose heading is a
-  // little off gains returns round by round as its far vantage points come within r_e (as ICP
-  // does): before the whole tree is judged needed, the verified solutions are verified again
-  // from their refined poses, while that gains their best returns (converge_rounds).
-  for (int round = 0; round < segment_.converge_rounds && !result.solutions.empty() && tree_needed() && time_left();
-       ++round) {
-    std::vector<Pose2> refined;
-    for (const Solution& s : result.solutions) refined.push_back(s.pose);
-    RelocationResult again = relocator_.verify(observations, refined, segment_.heading_tolerance);
-    if (again.solutions.empty() || again.solutions.front().matches <= result.solutions.front().matches) {
-      tally(again);
-      break;
-    }
-    poses.insert(poses.end(), refined.begin(), refined.end());
-    tally(result);
-    result = std::move(again);
-  }
-  // Still too little to skip the whole tree: the last frame's search again, exhaustive this
-  // time and its near-best poses kept too (rescan_delta), for the segment's returns to choose
-  // from.
-  if (!frames.empty() && segment_.rescan_delta > relocator_.config().delta && !explains(result, segment_.scan_below) &&
-      tree_needed() && time_left())
-    add_scan(frames.front(), segment_.rescan_delta, 0, false);
-  // Stage 3: still too little, so the whole tree over every return, bounded by the hypotheses.
+  const auto tree_needed = [&] { return segment_.search_below > 0.0 && !accepted(result, segment_.search_below); };
+  if (config.delta < kRescanDelta && !accepted(result, kCheapShare) && tree_needed() && time_left())
+    add_scan(kRescanDelta, 0, false);
+  // Source 4: the whole tree over every return, bounded by the hypotheses.
   if (tree_needed() && time_left()) {
     tally(result);
     Relocator::TreeOptions options;
@@ -196,6 +229,33 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     options.heading_tolerance = segment_.heading_tolerance;
     options.until = until;
     result = relocator_.relocate(observations, options);
+  }
+  // The best few refined as trajectories: each keyframe's returns matched and weighed at its own
+  // pose, tied to its neighbours by odometry; the answer is the last frame's pose.
+  static const int trajectories = std::getenv("ECHOLOC_TRAJ") ? std::atoi(std::getenv("ECHOLOC_TRAJ")) : kTrajectories;
+  const int k = std::min<int>(trajectories, static_cast<int>(result.solutions.size()));
+  for (int i = 0; i < k; ++i) {
+    Solution& s = result.solutions[i];
+    TrajectoryFit fit = refine_trajectory(relocator_.scene(), observations, s.pose, config, kKeyframeSpacing);
+    if (fit.matches < config.min_matches) continue;  // a fit that lost its returns is not kept
+    s.pose = fit.pose;
+    s.matches = fit.matches;
+    s.rms = fit.rms;
+    s.assignment = std::move(fit.assignment);
+    s.trajectory.clear();
+    for (std::size_t j = 0; j < fit.keyframes.size(); ++j) s.trajectory.push_back({fit.keyframes[j], fit.travelled[j]});
+  }
+  std::stable_sort(result.solutions.begin(), result.solutions.begin() + k, [](const Solution& a, const Solution& b) {
+    return a.matches > b.matches || (a.matches == b.matches && a.rms < b.rms);
+  });
+  // A rival place within Z sigmas of the best: the segment is ambiguous, and says so, with the
+  // rival among its solutions.
+  if (const Solution* other = rival(result, verified); other != nullptr && !result.solutions.empty()) {
+    const int m1 = result.solutions.front().matches, m2 = other->matches;
+    result.ambiguous = m1 - m2 < z * std::sqrt(static_cast<double>(m1 + m2));
+    const bool listed = std::any_of(result.solutions.begin(), result.solutions.end(),
+                                    [&](const Solution& s) { return same_place(s.pose, other->pose, config); });
+    if (result.ambiguous && !listed) result.solutions.push_back(*other);
   }
   result.stats += stats;
   result.complete = result.complete && complete;

@@ -3,6 +3,8 @@
 // are the thesis's control parameters (section 3.2, Algorithm 1 lines 8-14).
 #include <numbers>
 
+#include "data/odometry.h"
+
 namespace echoloc {
 
 enum class RobustLoss { None, Huber, Cauchy };
@@ -36,6 +38,14 @@ struct RelocationConfig {
   RobustLoss loss = RobustLoss::Huber;  // on range residuals, scale `loss_scale` (in sigmas)
   double loss_scale = 2.0;
   int refine_rounds = 3;  // re-match and re-solve until the matches stop changing
+
+  // The odometry model that carried a segment's returns into its last frame (data/odometry.h;
+  // the simulator's and the pseudo-sonar's). A return carried by L metres (its `travelled`)
+  // is off by the offset odometry accumulated over L, of standard deviation
+  // sigma_o = carried_sigma(odometry, L).position, so its range gate (Eq. 3.3) is
+  // sqrt(r_e^2 + (3 sigma_o)^2) (r_e is itself about three sigma of a 2-3 m range) and its
+  // range sigma in step 4 sqrt(sigma_R^2 + sigma_o^2). A single scan's returns carry none.
+  OdometryConfig odometry;
 
   // Off by default: a feature may explain returns of several sensors (three adjacent sonars
   // hear the same wall); each return still matches at most one feature. When true, each feature

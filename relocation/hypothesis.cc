@@ -1,5 +1,7 @@
 #include "relocation/hypothesis.h"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -104,13 +106,24 @@ double face_distance(const Face& a, const Face& b) {
   return std::max(0.0, point_segment_distance(circ.a, seg.a, seg.b) - circ.radius);
 }
 
-std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range) {
+std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range,
+                              const OdometryConfig* odometry, double range_tolerance, double gate_sigmas) {
+  static const double env = std::getenv("ECHOLOC_GATE") ? std::atof(std::getenv("ECHOLOC_GATE")) : -1.0;
+  if (env >= 0.0 && gate_sigmas == kCarriedGateSigmas) gate_sigmas = env;
   std::vector<Echo> echoes;
   for (int k = 0; k < static_cast<int>(obs.size()); ++k) {
     const Observation& o = obs[k];
     if (!(o.range >= min_range && o.range <= max_range)) continue;
-    echoes.push_back(
-        {o.sensor.translation(), o.sensor.theta, {std::cos(o.sensor.theta), std::sin(o.sensor.theta)}, o.range, k});
+    const double carried =
+        odometry != nullptr && o.travelled > 0.0 ? carried_sigma(*odometry, o.travelled).position : 0.0;
+    const double gate = carried > 0.0 ? std::hypot(range_tolerance, gate_sigmas * carried) : 0.0;
+    echoes.push_back({o.sensor.translation(),
+                      o.sensor.theta,
+                      {std::cos(o.sensor.theta), std::sin(o.sensor.theta)},
+                      o.range,
+                      k,
+                      carried,
+                      gate});
   }
   return echoes;
 }

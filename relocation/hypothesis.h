@@ -55,9 +55,26 @@ struct Echo {
   Eigen::Vector2d u{1, 0};  // unit vector along that axis
   double range = 0;         // R
   int observation = 0;      // index into the observations
+  // Standard deviation of the sensor's position offset from the odometry that carried it into
+  // the last frame (metres; 0 for a scan's, or the last frame's, returns): RelocationConfig::odometry.
+  double carried = 0.0;
+  // The return's range gate (Eq. 3.3), metres; 0: r_e (RelocationConfig::range_tolerance).
+  double gate = 0.0;
 };
 
-std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range);
+// A carried return's gate: r_e widened by kCarriedGateSigmas of its carried offset,
+// sqrt(r_e^2 + (k carried)^2) (docs/segments.md).
+constexpr double kCarriedGateSigmas = 1.0;
+
+// The observations' echoes within [min_range, max_range]; with `odometry`, each carries the
+// position sigma that model gives its `travelled` (Echo::carried) and its gate widened by
+// gate_sigmas of it from `range_tolerance`, else neither.
+std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range,
+                              const OdometryConfig* odometry = nullptr, double range_tolerance = 0.0,
+                              double gate_sigmas = kCarriedGateSigmas);
+
+// A return's range gate (Eq. 3.3): Echo::gate, or r_e.
+inline double range_gate(const Echo& e, double range_tolerance) { return e.gate > 0.0 ? e.gate : range_tolerance; }
 
 // The echoes by observation index (nullptr where an observation made none): matches name
 // their return by observation, and a segment has hundreds of both.

@@ -20,7 +20,7 @@ bool Matcher::candidate(const PlacedPose& robot, const Echo& e, int target, cons
   const Prediction p = reflection(s, scene_.targets()[target]);
   if (!p.visible()) return false;
   const double error = std::abs(p.range - e.range);
-  if (error > config_.range_tolerance) return false;  // Eq. 3.3
+  if (error > range_gate(e, config_.range_tolerance)) return false;  // Eq. 3.3, widened by odometry
   const double offset = robot.offset(e, p.point - s), half = 0.5 * config_.beta;
   if (offset - half > h.hi || offset + half < h.lo) return false;  // Eq. 3.2 for no heading in h
   c = {error, p.range, target, offset, p.point};
@@ -48,7 +48,7 @@ Matcher::Sweep Matcher::sweep(const HeadingInterval& h) const {
 void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h, const Sweep& bearings,
                          const std::vector<Match>& matches, std::vector<Candidate>& out) const {
   out.clear();
-  const double re = config_.range_tolerance;
+  const double re = range_gate(e, config_.range_tolerance);
   // Reflection points whose bearing some heading in h puts within beta/2 of the axis (Eq. 3.2),
   // at ranges within r_e of R (Eq. 3.3).
   const Eigen::Vector2d axis = robot.axis(e);

@@ -72,7 +72,8 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
     const Echo* e = by_observation[m.observation];
     const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
     terms.emplace_back(e, t);
-    ranges.emplace_back(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range);
+    // The sensor's range sigma and the odometry's offset of a carried return (config.h).
+    ranges.emplace_back(*e, t, std::hypot(config.range_sigma + config.range_sigma_per_metre * e->range, e->carried));
     bearings.emplace_back(*e, t, config.beta, config.bearing_sigma, config.angle_sigma);
   }
   std::unique_ptr<ceres::LossFunction> loss;

@@ -219,7 +219,9 @@ struct Relocator::Search {
          std::span<const TreeOptions::Heard> heard = {})
       : relocator(r),
         config(r.config_),
-        frames(by_frame(make_echoes(observations, config.min_range, config.max_range), observations, heard)),
+        frames(by_frame(make_echoes(observations, config.min_range, config.max_range, &config.odometry,
+                                     config.range_tolerance), observations,
+                        heard)),
         matcher(r.scene_, config),
         solutions(config.min_matches, delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());

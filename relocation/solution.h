@@ -13,12 +13,21 @@ struct Match {
   double residual = 0;  // R - R_hat (alignment: distance between matched features)
 };
 
+// One keyframe of a segment refined as a trajectory (relocation/trajectory.h): the last frame's
+// robot pose as that keyframe's returns place it, and the keyframe's odometry path length to the
+// last frame.
+struct KeyframePose {
+  Pose2 pose;
+  double travelled = 0.0;
+};
+
 struct Solution {
   Pose2 pose;            // robot pose at the last frame (alignment: local origin) in the map frame
   int matches = 0;       // K: observations (features) explained
   double rms = 0.0;      // root-mean-square residual of the matches after refinement
   int cluster_size = 1;  // how many refined hypotheses the clustering merged into this one
   std::vector<Match> assignment;
+  std::vector<KeyframePose> trajectory;  // a segment refined as a trajectory, the last keyframe first; else empty
 };
 
 struct SearchStats {
@@ -41,6 +50,9 @@ struct SearchStats {
 struct RelocationResult {
   std::vector<Solution> solutions;  // best first: most matches, then smallest rms
   bool complete = true;             // false if a deadline stopped the search early
+  // A segment whose best pose another place explains nearly as well (pipeline/segment_relocation.h):
+  // the rivals are among the solutions.
+  bool ambiguous = false;
   SearchStats stats;
 };
 

@@ -4,9 +4,14 @@
 // verification with every return, and the later stages where that explains too little
 // (pipeline/segment_relocation.h). Floors are the measured top-1 rates less a margin of about
 // one segment in twenty.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <random>
 #include <string>
+#include <variant>
 
 #include <gtest/gtest.h>
 
@@ -56,10 +61,8 @@ TEST_P(SegmentRegression, TopOneSuccessStaysAboveItsFloor) {
 }
 
 // Measured (window 40): building1 18/18 and building5 19/19 at stride 20, infinite_corridor
-// 41/41 at stride 40 (40/41 before segments the hypotheses explain poorly were searched in
-// full, SegmentConfig::search_below). Window 10: building5 16/16 at stride 25,
-// infinite_corridor 17/17 at stride 100; trusting the aligned poses whenever they explain half
-// the returns (no last-frame search below SegmentConfig::scan_below) gave 14/16 and 14/17.
+// 41/41 at stride 40. Window 10: building5 16/16 at stride 25, infinite_corridor 17/17 at
+// stride 100 (docs/segments.md).
 INSTANTIATE_TEST_SUITE_P(Drives, SegmentRegression,
                          ::testing::Values(Floor{"building1", 40, 20, 0.94}, Floor{"building5", 40, 20, 0.94},
                                            Floor{"infinite_corridor", 40, 40, 0.95}, Floor{"building5", 10, 25, 0.93},
@@ -100,122 +103,88 @@ TEST(SegmentRelocation, TheResultIsIdenticalForAnyThreadCount) {
   for (std::size_t k = 3; k < results.size(); ++k) testing::expect_identical(results[k % 3], results[k]);
 }
 
-TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
-  // The corridor drive's window of frames 100-119: four local features, and a last frame of 8
-  // returns whose best single-scan pose is a look-alike place. Its near-best poses (Delta 1)
-  // hold the truth, which the window's returns pick, so the whole tree (13M pairings, 7 s)
-  // never runs.
-  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
-  const Pose2 truth = *d.log.frames[119].truth;
-  const RelocationResult staged = relocate_window(d, 100, 119, SegmentConfig{});
-  EXPECT_TRUE(right(staged, truth));
-  // Without the near-best poses, the stages before the whole tree end at the look-alike place.
-  SegmentConfig no_rescan;
-  no_rescan.rescan_delta = 0;
-  no_rescan.search_below = 0.0;
-  const RelocationResult scans_only = relocate_window(d, 100, 119, no_rescan);
-  EXPECT_FALSE(right(scans_only, truth));
-  // The second search of the last frame costs about what the stages before it did (the whole
-  // tree would pair 40 times as many).
-  EXPECT_LT(staged.stats.pairings, 4 * scans_only.stats.pairings);
+// Seeded random windows of the shipped drives (random length 10, 20 or 40 frames, random last
+// frame): the right place wins, top-1 within the evaluation's 0.10 m / 5 deg, in all but one
+// window of each drive.
+TEST(SegmentRelocation, SeededRandomWindowsOfTheDrivesFindTheRightPlace) {
+  for (const char* env : {"building1", "building5", "infinite_corridor"}) {
+    const testing::Dataset d = testing::shipped_dataset(env, "drive");
+    const SegmentRelocator relocator(d.map, d.config);
+    std::mt19937_64 rng(2026);
+    const int frames = static_cast<int>(d.log.frames.size());
+    int windows = 0, wrong = 0;
+    std::string missed;
+    for (int trial = 0; trial < 6; ++trial) {
+      const int length = std::array{10, 20, 40}[rng() % 3];
+      const int last = length - 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(frames - length + 1));
+      const Pose2 truth = *d.log.frames[last].truth;
+      const RelocationResult r = relocator.relocate(observations(d.log, last - length + 1, last));
+      ++windows;
+      if (!right(r, truth)) {
+        ++wrong;
+        missed += " " + std::to_string(last - length + 1) + "-" + std::to_string(last);
+      }
+    }
+    EXPECT_LE(wrong, 1) << env << ": " << wrong << " of " << windows << " wrong:" << missed;
+  }
 }
 
-TEST(SegmentRelocation, VerifiedPosesConvergeBeforeTheWholeTreeIsJudgedNeeded) {
-  // The corridor drive's window of frames 700-739 (6 m): the stages' best pose is the right
-  // place with its heading 2.8 deg off, so after refine_rounds re-matches it explains only the
-  // later frames (half the returns), too few to skip the whole tree (36M pairings, 35 s).
-  // Verified again from its refined pose it explains three quarters, and the tree never runs.
-  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
-  const Pose2 truth = *d.log.frames[739].truth;
-  const double returns = double(observations(d.log, 700, 739).size());
-  const auto share = [&](const RelocationResult& r) {
-    return r.solutions.empty() ? 0.0 : r.solutions[0].matches / returns;
-  };
-  SegmentConfig before_tree;  // the stages before the whole tree, as they were
-  before_tree.converge_rounds = 0;
-  before_tree.search_below = 0.0;
-  const RelocationResult unconverged = relocate_window(d, 700, 739, before_tree);
-  const RelocationResult staged = relocate_window(d, 700, 739, SegmentConfig{});
-  EXPECT_LT(share(unconverged), 0.55);
-  EXPECT_GT(share(staged), 0.75);
-  ASSERT_TRUE(right(staged, truth));
-  EXPECT_LT(std::abs(wrap_angle(staged.solutions[0].pose.theta - truth.theta)), 1.0 * std::numbers::pi / 180.0);
-  // Converging costs one more verification, not a search.
-  EXPECT_EQ(staged.stats.pairings, unconverged.stats.pairings);
-}
-
-TEST(SegmentRelocation, ALastFramesSearchFromSixGeneratorsFindsTheSamePlaceWithFewerPairings) {
-  // The building5 drive's windows ending at frames 184, 209, 259 and 284 (10 frames): their
-  // aligned poses explain too little (under scan_below), so the last frame's own search adds
-  // hypotheses. Pairing only that frame's first 6 returns (the default) ends every window right,
-  // as the frame's exhaustive search (scan_generators = 0) does, with half the pairings in all.
+// A look-alike rival: building5 twice, the copy 500 m east. Every window's best pose is one of
+// the two places, the other is among the solutions with as many matches, and the result says
+// it is ambiguous.
+TEST(SegmentRelocation, ALookAlikeRivalIsReported) {
   const testing::Dataset d = testing::shipped_dataset("building5", "drive");
-  SegmentConfig exhaustive;
-  exhaustive.scan_generators = 0;
-  long long few_pairings = 0, all_pairings = 0;
-  for (const int last : {184, 209, 259, 284}) {
-    const Pose2 truth = *d.log.frames[last].truth;
-    const RelocationResult few = relocate_window(d, last - 9, last, SegmentConfig{});
-    const RelocationResult all = relocate_window(d, last - 9, last, exhaustive);
-    EXPECT_TRUE(right(few, truth)) << last;
-    EXPECT_TRUE(right(all, truth)) << last;
-    few_pairings += few.stats.pairings;
-    all_pairings += all.stats.pairings;
+  FeatureMap twice = d.map;
+  for (Feature f : d.map.features) {
+    f.target.a.x() += 500.0;
+    f.target.b.x() += 500.0;
+    f.id = std::monostate{};
+    twice.features.push_back(f);
   }
-  EXPECT_LT(few_pairings * 5, all_pairings * 3);  // measured: 0.56 M against 1.16 M
+  const SegmentRelocator relocator(twice, d.config);
+  std::mt19937_64 rng(7);
+  const int frames = static_cast<int>(d.log.frames.size());
+  for (int trial = 0; trial < 3; ++trial) {
+    const int last = 19 + static_cast<int>(rng() % static_cast<std::uint64_t>(frames - 19));
+    const Pose2 truth = *d.log.frames[last].truth;
+    const RelocationResult r = relocator.relocate(observations(d.log, last - 19, last));
+    ASSERT_GE(r.solutions.size(), 2u) << last;
+    const auto near = [&](const Pose2& p, double dx) {
+      return std::hypot(p.x - truth.x - dx, p.y - truth.y) <= 0.10 &&
+             std::abs(wrap_angle(p.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
+    };
+    const Solution& best = r.solutions[0];
+    const double other = near(best.pose, 0.0) ? 500.0 : 0.0;
+    EXPECT_TRUE(near(best.pose, 500.0 - other)) << last;
+    const bool rival = std::any_of(r.solutions.begin() + 1, r.solutions.end(), [&](const Solution& s) {
+      return near(s.pose, other) && s.matches + 2 >= best.matches;
+    });
+    EXPECT_TRUE(rival) << last;
+    EXPECT_TRUE(r.ambiguous) << last;
+  }
 }
 
-TEST(SegmentRelocation, AFramesSearchByWhatTheLocalMapHeardSparesPairings) {
-  // The corridor drive at 10 frames, every 100th: where the local map fused at least 60 % of
-  // a frame's returns (scan_by_kind), the frame's search first pairs each return only with
-  // faces of its kind, and the frame's full search is paid only where that leaves too little
-  // explained. Every window ends as right as with the full search alone, from 30 % fewer
-  // pairings.
+TEST(SegmentRelocation, RefinesTheBestAsATrajectory) {
+  // A 40-frame window of the corridor drive: the best solution carries its keyframes, the last
+  // first (travelled 0) and older ones later, about a metre apart.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
-  SegmentConfig never;
-  never.scan_by_kind = 2.0;
-  int windows = 0, by_kind_right = 0, full_right = 0;
-  long long by_kind_pairings = 0, full_pairings = 0;
-  for (int last = 9; last < static_cast<int>(d.log.frames.size()); last += 100) {
-    const Pose2 truth = *d.log.frames[last].truth;
-    const RelocationResult by_kind = relocate_window(d, last - 9, last, SegmentConfig{});
-    const RelocationResult full = relocate_window(d, last - 9, last, never);
-    ++windows;
-    by_kind_right += right(by_kind, truth);
-    full_right += right(full, truth);
-    by_kind_pairings += by_kind.stats.pairings;
-    full_pairings += full.stats.pairings;
-  }
-  EXPECT_GE(windows, 17);
-  EXPECT_EQ(by_kind_right, full_right);
-  EXPECT_GE(full_right, windows - 1);
-  EXPECT_LT(by_kind_pairings * 4, full_pairings * 3);  // measured: 2.65 M against 3.76 M, 17/17 right
-  SegmentConfig bad;
-  bad.scan_by_kind = std::nan("");
-  EXPECT_THROW(SegmentRelocator(d.map, d.config, bad), ConfigError);
+  const RelocationResult r = relocate_window(d, 200, 239, SegmentConfig{});
+  ASSERT_FALSE(r.solutions.empty());
+  const auto& keyframes = r.solutions[0].trajectory;
+  ASSERT_GE(keyframes.size(), 3u);
+  EXPECT_LT(keyframes.front().travelled, 1.0);
+  for (std::size_t k = 1; k < keyframes.size(); ++k) EXPECT_GT(keyframes[k].travelled, keyframes[k - 1].travelled);
+  EXPECT_TRUE(right(r, *d.log.frames[239].truth));
 }
 
-TEST(SegmentRelocation, AWeakShareOfFewReturnsDoesNotEndTheSearch) {
-  // The real Intel log's window of frames 460-469 (48 returns of the front sonars, pseudo-sonar
-  // from the laser): the near-best poses of its last frame hold a wrong place explaining 25 of
-  // them, just over half. With the plain share that ends the search; two standard deviations
-  // of a share of 48 do not, and the whole tree finds the truth (39 of 48).
-  const std::string root = ECHOLOC_SOURCE_DIR;
-  const FeatureMap map = read_map(root + "/maps/real/intel_real.json");
-  const SonarLog log = read_log(root + "/data/real/intel-sonar.json");
-  RelocationConfig config;
-  config.min_range = log.min_range;
-  config.max_range = log.max_range;
-  const std::vector<Observation> obs = observations(log, 460, 469);
-  const Pose2 truth = *log.frames[469].truth;
-  const auto error = [&](double sigmas) {
-    SegmentConfig segment;
-    segment.search_margin_sigmas = sigmas;
-    const RelocationResult r = SegmentRelocator(map, config, segment).relocate(obs);
-    return r.solutions.empty() ? 1e9 : std::hypot(r.solutions[0].pose.x - truth.x, r.solutions[0].pose.y - truth.y);
-  };
-  EXPECT_GT(error(0.0), 1.0);
-  EXPECT_LT(error(SegmentConfig{}.search_margin_sigmas), 0.10);
+TEST(SegmentRelocation, RejectsSharesOutsideTheirDomain) {
+  const testing::Dataset d = testing::shipped_dataset("building5", "drive");
+  SegmentConfig bad;
+  bad.search_below = std::nan("");
+  EXPECT_THROW(SegmentRelocator(d.map, d.config, bad), ConfigError);
+  bad = SegmentConfig{};
+  bad.search_margin_sigmas = -1.0;
+  EXPECT_THROW(SegmentRelocator(d.map, d.config, bad), ConfigError);
 }
 
 }  // namespace
