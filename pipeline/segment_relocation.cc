@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 #include <vector>
 
@@ -232,8 +231,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   }
   // The best few refined as trajectories: each keyframe's returns matched and weighed at its own
   // pose, tied to its neighbours by odometry; the answer is the last frame's pose.
-  static const int trajectories = std::getenv("ECHOLOC_TRAJ") ? std::atoi(std::getenv("ECHOLOC_TRAJ")) : kTrajectories;
-  const int k = std::min<int>(trajectories, static_cast<int>(result.solutions.size()));
+  const int k = std::min<int>(kTrajectories, static_cast<int>(result.solutions.size()));
   for (int i = 0; i < k; ++i) {
     Solution& s = result.solutions[i];
     TrajectoryFit fit = refine_trajectory(relocator_.scene(), observations, s.pose, config, kKeyframeSpacing);

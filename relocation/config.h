@@ -42,9 +42,10 @@ struct RelocationConfig {
   // The odometry model that carried a segment's returns into its last frame (data/odometry.h;
   // the simulator's and the pseudo-sonar's). A return carried by L metres (its `travelled`)
   // is off by the offset odometry accumulated over L, of standard deviation
-  // sigma_o = carried_sigma(odometry, L).position, so its range gate (Eq. 3.3) is
-  // sqrt(r_e^2 + (3 sigma_o)^2) (r_e is itself about three sigma of a 2-3 m range) and its
-  // range sigma in step 4 sqrt(sigma_R^2 + sigma_o^2). A single scan's returns carry none.
+  // sigma_o = carried_sigma(odometry, L).position, so its range sigma in step 4 is
+  // sqrt(sigma_R^2 + sigma_o^2), and a trajectory's first matching gates it by
+  // sqrt(r_e^2 + (3 sigma_o)^2) (relocation/trajectory.h; docs/segments.md). A single scan's
+  // returns carry none.
   OdometryConfig odometry;
 
   // Off by default: a feature may explain returns of several sensors (three adjacent sonars

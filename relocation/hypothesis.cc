@@ -1,7 +1,5 @@
 #include "relocation/hypothesis.h"
 
-#include <cstdlib>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -108,15 +106,13 @@ double face_distance(const Face& a, const Face& b) {
 
 std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range,
                               const OdometryConfig* odometry, double range_tolerance, double gate_sigmas) {
-  static const double env = std::getenv("ECHOLOC_GATE") ? std::atof(std::getenv("ECHOLOC_GATE")) : -1.0;
-  if (env >= 0.0 && gate_sigmas == kCarriedGateSigmas) gate_sigmas = env;
   std::vector<Echo> echoes;
   for (int k = 0; k < static_cast<int>(obs.size()); ++k) {
     const Observation& o = obs[k];
     if (!(o.range >= min_range && o.range <= max_range)) continue;
     const double carried =
         odometry != nullptr && o.travelled > 0.0 ? carried_sigma(*odometry, o.travelled).position : 0.0;
-    const double gate = carried > 0.0 ? std::hypot(range_tolerance, gate_sigmas * carried) : 0.0;
+    const double gate = carried > 0.0 && gate_sigmas > 0.0 ? std::hypot(range_tolerance, gate_sigmas * carried) : 0.0;
     echoes.push_back({o.sensor.translation(),
                       o.sensor.theta,
                       {std::cos(o.sensor.theta), std::sin(o.sensor.theta)},

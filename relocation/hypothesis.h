@@ -62,16 +62,14 @@ struct Echo {
   double gate = 0.0;
 };
 
-// A carried return's gate: r_e widened by kCarriedGateSigmas of its carried offset,
-// sqrt(r_e^2 + (k carried)^2) (docs/segments.md).
-constexpr double kCarriedGateSigmas = 1.0;
-
 // The observations' echoes within [min_range, max_range]; with `odometry`, each carries the
-// position sigma that model gives its `travelled` (Echo::carried) and its gate widened by
-// gate_sigmas of it from `range_tolerance`, else neither.
+// position sigma that model gives its `travelled` (Echo::carried), and with gate_sigmas > 0 its
+// gate widened from r_e = range_tolerance to sqrt(r_e^2 + (gate_sigmas carried)^2). The search
+// and verification of one rigid pose widen no gate (a wider gate lets wrong places gain more
+// than the right one: docs/segments.md); a trajectory's first matching does (relocation/trajectory.h).
 std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range,
                               const OdometryConfig* odometry = nullptr, double range_tolerance = 0.0,
-                              double gate_sigmas = kCarriedGateSigmas);
+                              double gate_sigmas = 0.0);
 
 // A return's range gate (Eq. 3.3): Echo::gate, or r_e.
 inline double range_gate(const Echo& e, double range_tolerance) { return e.gate > 0.0 ? e.gate : range_tolerance; }

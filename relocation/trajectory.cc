@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -46,12 +45,9 @@ template bool OdometryFactor::operator()<double>(const double*, const double*, d
 
 namespace {
 
-// How many sigmas of its carried offset widen a return's gate in the first matching (temporary env
-// override for measurement).
-double trajectory_gate_sigmas() {
-  static const double env = std::getenv("ECHOLOC_TGATE") ? std::atof(std::getenv("ECHOLOC_TGATE")) : 3.0;
-  return env;
-}
+// A return's gate in the first matching, in sigmas of its carried offset: the rigid start may be
+// that far off for it (three sigma, as r_e is about three of a 2-3 m range's).
+constexpr double kFirstGateSigmas = 3.0;
 
 struct Keyframe {
   std::vector<Echo> echoes;
@@ -95,10 +91,10 @@ TrajectoryFit refine_trajectory(const Scene& scene, std::span<const Observation>
     const long long key = static_cast<long long>(std::floor(std::max(0.0, o.travelled) / spacing));
     if (o.frame == first_frame[key]) by_key[key].headings.emplace(o.sensor_index, o.sensor.theta);
   }
-  // The first matching gates each return by the odometry it carried, kTrajectoryGateSigmas of it:
+  // The first matching gates each return by the odometry it carried, kFirstGateSigmas of it:
   // the keyframes are then solved for, and the returns of each re-matched at its pose.
   std::vector<Echo> all = make_echoes(observations, config.min_range, config.max_range, &config.odometry,
-                                      config.range_tolerance, trajectory_gate_sigmas());
+                                      config.range_tolerance, kFirstGateSigmas);
   std::vector<Keyframe> keyframes;
   std::map<long long, int> slot;
   for (auto& [key, k] : by_key) {

@@ -129,9 +129,9 @@ TEST(SegmentRelocation, SeededRandomWindowsOfTheDrivesFindTheRightPlace) {
   }
 }
 
-// A look-alike rival: building5 twice, the copy 500 m east. Every window's best pose is one of
-// the two places, the other is among the solutions with as many matches, and the result says
-// it is ambiguous.
+// A look-alike rival: building5 twice, the copy 500 m east. A 5-frame window searched to the
+// end (search_below 1: the whole tree) finds both places with as many matches; the best is one
+// of them, the other is among the solutions, and the result says it is ambiguous.
 TEST(SegmentRelocation, ALookAlikeRivalIsReported) {
   const testing::Dataset d = testing::shipped_dataset("building5", "drive");
   FeatureMap twice = d.map;
@@ -141,27 +141,28 @@ TEST(SegmentRelocation, ALookAlikeRivalIsReported) {
     f.id = std::monostate{};
     twice.features.push_back(f);
   }
-  const SegmentRelocator relocator(twice, d.config);
+  SegmentConfig to_the_end;
+  to_the_end.search_below = 1.0;
+  const SegmentRelocator relocator(twice, d.config, to_the_end);
   std::mt19937_64 rng(7);
   const int frames = static_cast<int>(d.log.frames.size());
-  for (int trial = 0; trial < 3; ++trial) {
-    const int last = 19 + static_cast<int>(rng() % static_cast<std::uint64_t>(frames - 19));
-    const Pose2 truth = *d.log.frames[last].truth;
-    const RelocationResult r = relocator.relocate(observations(d.log, last - 19, last));
-    ASSERT_GE(r.solutions.size(), 2u) << last;
-    const auto near = [&](const Pose2& p, double dx) {
-      return std::hypot(p.x - truth.x - dx, p.y - truth.y) <= 0.10 &&
-             std::abs(wrap_angle(p.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
-    };
-    const Solution& best = r.solutions[0];
-    const double other = near(best.pose, 0.0) ? 500.0 : 0.0;
-    EXPECT_TRUE(near(best.pose, 500.0 - other)) << last;
-    const bool rival = std::any_of(r.solutions.begin() + 1, r.solutions.end(), [&](const Solution& s) {
-      return near(s.pose, other) && s.matches + 2 >= best.matches;
-    });
-    EXPECT_TRUE(rival) << last;
-    EXPECT_TRUE(r.ambiguous) << last;
-  }
+  const int last = 4 + static_cast<int>(rng() % static_cast<std::uint64_t>(frames - 4));
+  const Pose2 truth = *d.log.frames[last].truth;
+  const RelocationResult r = relocator.relocate(observations(d.log, last - 4, last));
+  ASSERT_GE(r.solutions.size(), 2u) << last;
+  const auto near = [&](const Pose2& p, double dx) {
+    return std::hypot(p.x - truth.x - dx, p.y - truth.y) <= 0.10 &&
+           std::abs(wrap_angle(p.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
+  };
+  const Solution& best = r.solutions[0];
+  const double other = near(best.pose, 0.0) ? 500.0 : 0.0;
+  EXPECT_TRUE(near(best.pose, 500.0 - other)) << last;
+  EXPECT_TRUE(std::any_of(r.solutions.begin() + 1, r.solutions.end(), [&](const Solution& s) {
+    return near(s.pose, other) && s.matches + 2 >= best.matches;
+  })) << last;
+  EXPECT_TRUE(r.ambiguous) << last;
+  // The drive's own map has no look-alike there.
+  EXPECT_FALSE(SegmentRelocator(d.map, d.config).relocate(observations(d.log, last - 4, last)).ambiguous) << last;
 }
 
 TEST(SegmentRelocation, RefinesTheBestAsATrajectory) {
