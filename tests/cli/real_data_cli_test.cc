@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -16,35 +15,22 @@
 
 #include "data/sonar_log.h"
 #include "maps/feature_map.h"
+#include "support/scratch.h"
 #include "support/subprocess.h"
 
 namespace echoloc {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::expect_failure;
 using testing::ProcessOutcome;
 
 const std::string kSamples = std::string(ECHOLOC_SOURCE_DIR) + "/tests/data/carmen/";
 
-fs::path scratch(const std::string& name) {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("echoloc-real-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_dir("real cli test") / name; }
 
 ProcessOutcome run(const std::vector<std::string>& args) {
   return testing::run_process(ECHOLOC_BINARY, args, std::chrono::seconds(60));
-}
-
-void expect_failure(const ProcessOutcome& r, int code, const std::string& mentions) {
-  ASSERT_TRUE(r.exited) << r;
-  EXPECT_EQ(r.code, code) << r;
-  EXPECT_EQ(r.out, "") << r;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
-  EXPECT_NE(r.err.find(mentions), std::string::npos) << "expected '" << mentions << "' in\n" << r;
 }
 
 TEST(MapExtractCli, BuildsAMapFromACarmenLog) {
