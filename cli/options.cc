@@ -40,31 +40,14 @@ po::options_description RelocationOptions::describe() {
       ("segment-method", defaulted(&segment_method_),
        "segments: local-map (fuse a local map, align it, verify with every return) or search (the interpretation "
        "tree over every return)")
-      ("scan-below", defaulted(&scan_below_),
-       "segments (local-map): add single frames' searches when the best aligned pose explains less than this share "
-       "of the returns (0: only when none is left)")
-      ("scan-frames", defaulted(&scan_frames_),
-       "segments (local-map): search at most this many frames that way: the last, then the others with the most "
-       "returns first")
-      ("scan-generators", defaulted(&scan_generators_),
-       "segments (local-map): those frames' searches pair only their first this many returns, for hypotheses (the "
-       "last frame's exhaustive search still runs before the whole tree; 0: exhaustive, else 2-1000)")
-      ("scan-by-kind", defaulted(&scan_by_kind_),
-       "segments (local-map): when the local map fused at least this share of a frame's returns, its search first "
-       "pairs each return only with faces of the kind it was fused into, wall or point (above 1: never)")
-      ("rescan-delta", defaulted(&rescan_delta_),
-       "segments (local-map): before the whole tree, search the last frame again keeping poses within this many "
-       "matches of its best (0: no second search)")
-      ("converge-rounds", defaulted(&converge_rounds_),
-       "segments (local-map): before the whole tree, verify the solutions again from their refined poses up to this "
-       "many times while their best gains returns (0: never)")
-      ("no-scan-hypotheses", po::bool_switch(&no_scan_hypotheses_), "segments: the same as --scan-below 0")
       ("search-below", defaulted(&search_below_),
-       "segments (local-map): search every return, seeded with the hypotheses, when the best of them explains less "
-       "than this share of the returns (0: never)")
+       "segments (local-map): the share of the returns a right pose is expected to explain: below it (with "
+       "confidence, --search-margin-sigmas) the interpretation tree searches every return, seeded with the "
+       "hypotheses (0: never)")
       ("search-margin-sigmas", defaulted(&search_margin_sigmas_),
-       "segments (local-map): the best hypothesis's share p of the n returns, less this many binomial standard "
-       "deviations sqrt(p (1 - p) / n), must reach --search-below to skip that search (0: the plain share)");
+       "segments (local-map): Z, the confidence of the tests: the best pose's share p of the n returns less "
+       "Z sqrt(p (1 - p) / n) must reach --search-below; a rival place within Z sqrt(m1 + m2) matches makes the "
+       "segment ambiguous (0: the plain share)");
   // clang-format on
   return d;
 }
@@ -102,12 +85,6 @@ SegmentConfig RelocationOptions::segment() const {
   if (segment_method_ != "local-map" && segment_method_ != "search")
     throw ConfigError("--segment-method must be local-map or search, not '" + segment_method_ + "'");
   s.use_local_map = segment_method_ == "local-map";
-  s.scan_below = no_scan_hypotheses_ ? 0.0 : scan_below_;
-  s.scan_frames = scan_frames_;
-  s.scan_generators = scan_generators_;
-  s.scan_by_kind = scan_by_kind_;
-  s.rescan_delta = rescan_delta_;
-  s.converge_rounds = converge_rounds_;
   s.search_below = search_below_;
   s.search_margin_sigmas = search_margin_sigmas_;
   return s;
