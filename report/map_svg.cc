@@ -14,7 +14,7 @@ using svg::num;
 
 namespace {
 
-// The box drawn: the points and the features, with a margin.
+// The box drawn: the points and the features.
 Eigen::AlignedBox2d drawn_box(const FeatureMap& map, std::span<const ScanPoints> scans) {
   Eigen::AlignedBox2d box;
   for (const ScanPoints& s : scans)
@@ -23,10 +23,6 @@ Eigen::AlignedBox2d drawn_box(const FeatureMap& map, std::span<const ScanPoints>
     box.extend(f.target.a);
     if (f.target.type == TargetType::Plane) box.extend(f.target.b);
   }
-  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
-  const double margin = 0.02 * box.sizes().maxCoeff() + 0.5;
-  box.min().array() -= margin;
-  box.max().array() += margin;
   return box;
 }
 
@@ -85,25 +81,38 @@ void draw_features(pugi::xml_node root, const FeatureMap& map, double px) {
   for (const Feature& f : map.features) add_feature(root, f.target, px);
 }
 
-std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, double dot) {
-  const Eigen::AlignedBox2d box = drawn_box(map, scans);
-  const double width_px = 1600.0, px = box.sizes().x() / width_px;  // metres per pixel
-  const double height_px = std::ceil(box.sizes().y() / px);
-
+WorldSvg open_world_svg(pugi::xml_document& doc, Eigen::AlignedBox2d box, const std::string& title) {
+  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
+  const double margin = 0.02 * box.sizes().maxCoeff() + 0.5;
+  box.min().array() -= margin;
+  box.max().array() += margin;
+  WorldSvg w;
+  w.box = box;
+  const double width_px = 1600.0;
+  w.px = box.sizes().x() / width_px;  // metres per pixel
   // World coordinates with y up: the view box spans the map, y flipped in every coordinate.
-  pugi::xml_document doc;
-  pugi::xml_node root = svg::open_svg(doc, width_px, height_px);
-  root.attribute("viewBox").set_value(
+  w.root = svg::open_svg(doc, width_px, std::ceil(box.sizes().y() / w.px));
+  w.root.attribute("viewBox").set_value(
       svg::cat({num(box.min().x()), " ", num(-box.max().y()), " ", num(box.sizes().x()), " ", num(box.sizes().y())})
           .c_str());
-  svg::add_text(root, "title",
-                map.name + ": " + std::to_string(map.features.size()) + " features over the laser points");
-  svg::add(root, "rect",
+  svg::add_text(w.root, "title", title);
+  svg::add(w.root, "rect",
            {{"x", num(box.min().x())},
             {"y", num(-box.max().y())},
             {"width", num(box.sizes().x())},
             {"height", num(box.sizes().y())},
             {"fill", "white"}});
+  return w;
+}
+
+std::string map_svg(const FeatureMap& map, std::span<const ScanPoints> scans, double dot) {
+  pugi::xml_document doc;
+  const WorldSvg w =
+      open_world_svg(doc, drawn_box(map, scans),
+                     map.name + ": " + std::to_string(map.features.size()) + " features over the laser points");
+  const pugi::xml_node root = w.root;
+  const double px = w.px;
+  const Eigen::AlignedBox2d& box = w.box;
   add_laser_points(root, scans, dot, px);
   draw_features(root, map, px);
   // Legend, top left.

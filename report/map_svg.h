@@ -5,12 +5,22 @@
 #include <span>
 #include <string>
 
+#include <Eigen/Geometry>
 #include <pugixml.hpp>
 
 #include "maps/feature_map.h"
 #include "maps/scan_lines.h"
 
 namespace echoloc {
+
+// An SVG picture of world coordinates (y up) over `box` and a margin, 1600 pixels wide, with
+// its title and a white background.
+struct WorldSvg {
+  pugi::xml_node root;
+  Eigen::AlignedBox2d box;  // with the margin
+  double px = 0;            // metres per pixel
+};
+WorldSvg open_world_svg(pugi::xml_document& doc, Eigen::AlignedBox2d box, const std::string& title);
 
 // The map's features into an SVG in world coordinates (y flipped), `px` metres per pixel.
 void draw_features(pugi::xml_node root, const FeatureMap& map, double px);

@@ -22,24 +22,12 @@ std::string track_svg(const FeatureMap& map, const SonarLog& log, const TrackRes
     if (f.pose) box.extend(f.pose->translation());
     if (log.frames[f.frame].truth) box.extend(log.frames[f.frame].truth->translation());
   }
-  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
-  const double margin = 0.02 * box.sizes().maxCoeff() + 0.5;
-  box.min().array() -= margin;
-  box.max().array() += margin;
-  const double width_px = 1600.0, px = box.sizes().x() / width_px;
-  const double height_px = std::ceil(box.sizes().y() / px);
   pugi::xml_document doc;
-  pugi::xml_node root = svg::open_svg(doc, width_px, height_px);
-  root.attribute("viewBox").set_value(
-      svg::cat({num(box.min().x()), " ", num(-box.max().y()), " ", num(box.sizes().x()), " ", num(box.sizes().y())})
-          .c_str());
-  svg::add_text(root, "title", map.name + ": a tracked drive of " + std::to_string(track.frames.size()) + " frames");
-  svg::add(root, "rect",
-           {{"x", num(box.min().x())},
-            {"y", num(-box.max().y())},
-            {"width", num(box.sizes().x())},
-            {"height", num(box.sizes().y())},
-            {"fill", "white"}});
+  const WorldSvg w =
+      open_world_svg(doc, box, map.name + ": a tracked drive of " + std::to_string(track.frames.size()) + " frames");
+  const pugi::xml_node root = w.root;
+  const double px = w.px;
+  box = w.box;
   pugi::xml_node features = svg::add(root, "g", {{"class", "map"}, {"opacity", "0.6"}});
   draw_features(features, map, px);
   std::string truth;
