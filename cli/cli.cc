@@ -234,7 +234,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
                   {"log", log_path},
                   {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
     rc.evaluation = ec;
-    rc.render.beta = relocator.relocator().config().beta;
+    rc.render.beta = relocator.relocator().config().sensor.cone(TargetType::Plane);
     json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
   }
   const EvaluationSummary summary = summarize(outcomes);
@@ -265,6 +265,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"map", {map_command, "map tools: derive corners and edges from walls, make a shipped environment"}},
       {"evaluate", {evaluate_command, "relocate every segment of a log and score against its truth"}},
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
+      {"calibrate", {calibrate_command, "fit the sonar's model (cones, detection, noise) from a log with truth"}},
       {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
       {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
   };

@@ -31,7 +31,8 @@ std::string required(const boost::program_options::variables_map& vm, const char
 int simulate(const std::vector<std::string>& args, Context& ctx);
 int local_map(const std::vector<std::string>& args, Context& ctx);
 int render(const std::vector<std::string>& args, Context& ctx);
-int map_extract(const std::vector<std::string>& args, Context& ctx);     // echoloc map extract
-int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
+int map_extract(const std::vector<std::string>& args, Context& ctx);        // echoloc map extract
+int import_command(const std::vector<std::string>& args, Context& ctx);     // echoloc import carmen
+int calibrate_command(const std::vector<std::string>& args, Context& ctx);  // echoloc calibrate
 
 }  // namespace echoloc

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "data/sensor_file.h"
+
 namespace echoloc {
 namespace po = boost::program_options;
 
@@ -26,11 +28,11 @@ po::options_description MclOptions::describe() {
       ("mcl-sigma-per-metre", po::value(&c_.sigma_hit_per_metre)->default_value(c_.sigma_hit_per_metre), "hit sigma grows by this much per metre of expected range")
       ("mcl-lambda-short", po::value(&c_.lambda_short)->default_value(c_.lambda_short), "1/m: decay of the short component")
       ("mcl-likelihood-exponent", po::value(&c_.likelihood_exponent)->default_value(c_.likelihood_exponent), "scales each frame's log-likelihood (1: independent beams; < 1 tempers)")
-      ("mcl-beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "degrees: visibility cone of the expected range (the search's is 50)")
-      ("mcl-beta-plane-deg", po::value(&plane_deg_)->default_value(plane_deg_), "degrees: cone for planes (0: --mcl-beta-deg)")
-      ("mcl-beta-corner-deg", po::value(&corner_deg_)->default_value(corner_deg_), "degrees: cone for corners (0: --mcl-beta-deg)")
-      ("mcl-beta-edge-deg", po::value(&edge_deg_)->default_value(edge_deg_), "degrees: cone for edges (0: --mcl-beta-deg)")
-      ("mcl-beta-cylinder-deg", po::value(&cylinder_deg_)->default_value(cylinder_deg_), "degrees: cone for cylinders (0: --mcl-beta-deg)")
+      ("mcl-beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "degrees: one visibility cone of the expected range for every type (0: the sensor model's, --sensor-model)")
+      ("mcl-beta-plane-deg", po::value(&plane_deg_)->default_value(plane_deg_), "degrees: cone for planes (0: as above)")
+      ("mcl-beta-corner-deg", po::value(&corner_deg_)->default_value(corner_deg_), "degrees: cone for corners (0: as above)")
+      ("mcl-beta-edge-deg", po::value(&edge_deg_)->default_value(edge_deg_), "degrees: cone for edges (0: as above)")
+      ("mcl-beta-cylinder-deg", po::value(&cylinder_deg_)->default_value(cylinder_deg_), "degrees: cone for cylinders (0: as above)")
       ("mcl-cell", po::value(&c_.table_cell)->default_value(c_.table_cell), "metres: expected-range table resolution")
       ("mcl-heading-bins", po::value(&c_.table_heading_bins)->default_value(c_.table_heading_bins), "expected-range table: sensor heading bins")
       ("mcl-robot-radius", po::value(&c_.robot_radius)->default_value(c_.robot_radius), "metres: particles keep this clear of walls")
@@ -54,11 +56,12 @@ po::options_description MclOptions::describe() {
 MclConfig MclOptions::config(const po::variables_map& vm, const SonarLog& log) const {
   constexpr double deg = std::numbers::pi / 180.0;
   MclConfig c = c_;
-  c.beta = beta_deg_ * deg;
-  c.beta_plane = plane_deg_ * deg;
-  c.beta_corner = corner_deg_ * deg;
-  c.beta_edge = edge_deg_ * deg;
-  c.beta_cylinder = cylinder_deg_ * deg;
+  // The sensor model the search reads (--sensor-model), then any cone given here.
+  if (vm.count("sensor-model")) c.sensor = read_sensor_model(vm["sensor-model"].as<std::string>());
+  if (beta_deg_ > 0.0) c.sensor = SensorModel::single(beta_deg_ * deg);
+  const double cones[] = {plane_deg_, corner_deg_, edge_deg_, cylinder_deg_};
+  for (int t = 0; t < 4; ++t)
+    if (cones[t] > 0.0) c.sensor.types[t].cone = cones[t] * deg;
   c.kld_bin_theta = kld_bin_theta_deg_ * deg;
   c.cluster_theta = cluster_theta_deg_ * deg;
   c.min_range = vm.count("min-range") ? vm["min-range"].as<double>() : log.min_range;

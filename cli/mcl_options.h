@@ -26,8 +26,8 @@ class MclOptions {
 
  private:
   MclConfig c_;
-  double beta_deg_ = 30.0, kld_bin_theta_deg_ = 10.0, cluster_theta_deg_ = 10.0;
-  double plane_deg_ = 0.0, corner_deg_ = 40.0, edge_deg_ = 15.0, cylinder_deg_ = 0.0;
+  double beta_deg_ = 0.0, kld_bin_theta_deg_ = 10.0, cluster_theta_deg_ = 10.0;
+  double plane_deg_ = 0.0, corner_deg_ = 0.0, edge_deg_ = 0.0, cylinder_deg_ = 0.0;
 };
 
 // `echoloc evaluate --method mcl|both`: evaluates MCL (and with "both" the search too) on the

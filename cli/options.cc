@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "data/sensor_file.h"
 #include "geometry/errors.h"
 
 namespace echoloc {
@@ -14,17 +15,19 @@ po::options_description RelocationOptions::describe() {
   po::options_description d("Relocation (Algorithm 1) options");
   // clang-format off
   d.add_options()
-      ("range-tolerance", po::value(&c_.range_tolerance)->default_value(c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)")
-      ("beta-deg", po::value(&beta_deg_)->default_value(beta_deg_), "visibility angle beta, full width, degrees (Eq. 3.2)")
+      ("sensor-model", po::value(&sensor_model_), "the sonar's model, an echoloc-sensor/1 file (echoloc calibrate); default: the Polaroid ring of docs/sensor-model.md")
+      ("range-tolerance", po::value(&c_.range_tolerance)->default_value(c_.range_tolerance), "r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3); 0: --gate-sigmas times the sensor model's range sigma")
+      ("gate-sigmas", po::value(&c_.gate_sigmas)->default_value(c_.gate_sigmas), "with --range-tolerance 0: the match gate in range sigmas of the sensor model")
+      ("beta-deg", po::value<double>(), "the thesis's single visibility angle beta for every target type, full width, degrees (Eq. 3.2); default: the sensor model's cone per type")
       ("min-matches", po::value(&c_.min_matches)->default_value(c_.min_matches), "N: fewest matched returns for a solution")
       ("delta", po::value(&c_.delta)->default_value(c_.delta), "Delta: keep solutions within Delta matches of the best")
       ("cluster-xy", po::value(&c_.cluster_xy)->default_value(c_.cluster_xy), "x_e = y_e, metres: clustering tolerance")
       ("cluster-theta-deg", po::value(&cluster_theta_deg_)->default_value(cluster_theta_deg_), "theta_e, degrees: clustering tolerance")
       ("min-range", po::value<double>(), "metres; default: the log's min_range")
       ("max-range", po::value<double>(), "metres; default: the log's max_range")
-      ("range-sigma", po::value(&c_.range_sigma)->default_value(c_.range_sigma), "metres: range residual sigma at zero range, in refinement")
-      ("range-sigma-per-metre", po::value(&c_.range_sigma_per_metre)->default_value(c_.range_sigma_per_metre), "range residual sigma grows by this much per metre of range")
-      ("bearing-sigma-deg", po::value(&bearing_sigma_deg_)->default_value(bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement")
+      ("range-sigma", po::value<double>(), "metres: the sensor model's range sigma at zero range (default: the model's)")
+      ("range-sigma-per-metre", po::value<double>(), "the sensor model's range sigma growth per metre of range (default: the model's)")
+      ("bearing-sigma-deg", po::value(&bearing_sigma_deg_)->default_value(bearing_sigma_deg_), "degrees: weight of each return's bearing (heading) in refinement (0: the target type's cone / sqrt(12))")
       ("angle-sigma-deg", po::value(&angle_sigma_deg_)->default_value(angle_sigma_deg_), "degrees: weight of leaving a cone in refinement")
       ("loss", po::value(&loss_)->default_value(loss_), "robust loss on range residuals: none, huber or cauchy")
       ("loss-scale", po::value(&c_.loss_scale)->default_value(c_.loss_scale), "robust loss scale, in range sigmas")
@@ -50,7 +53,14 @@ po::options_description RelocationOptions::describe() {
 RelocationConfig RelocationOptions::config(const po::variables_map& vm, const SonarLog& log) const {
   RelocationConfig c = c_;
   constexpr double deg = std::numbers::pi / 180.0;
-  c.beta = beta_deg_ * deg;
+  if (!sensor_model_.empty()) c.sensor = read_sensor_model(sensor_model_);
+  if (vm.count("beta-deg")) {
+    const double beta = vm["beta-deg"].as<double>();
+    if (!(beta > 0.0 && beta < 180.0)) throw ConfigError("beta must be between 0 and 180 degrees");
+    c.sensor = SensorModel::single(beta * deg);
+  }
+  if (vm.count("range-sigma")) c.sensor.sigma0 = vm["range-sigma"].as<double>();
+  if (vm.count("range-sigma-per-metre")) c.sensor.sigma_per_metre = vm["range-sigma-per-metre"].as<double>();
   c.cluster_theta = cluster_theta_deg_ * deg;
   c.bearing_sigma = bearing_sigma_deg_ * deg;
   c.angle_sigma = angle_sigma_deg_ * deg;

@@ -23,7 +23,8 @@ class RelocationOptions {
 
  private:
   RelocationConfig c_;
-  double beta_deg_ = 50.0, cluster_theta_deg_ = 10.0, bearing_sigma_deg_ = 14.43, angle_sigma_deg_ = 1.0;
+  double cluster_theta_deg_ = 10.0, bearing_sigma_deg_ = 0.0, angle_sigma_deg_ = 1.0;
+  std::string sensor_model_;  // --sensor-model: an echoloc-sensor/1 file
   std::string loss_ = "huber";
   std::string segment_method_ = "local-map";
   bool no_scan_hypotheses_ = false;

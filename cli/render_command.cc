@@ -113,12 +113,12 @@ int render(const std::vector<std::string>& args, Context& ctx) {
     if (!record) result = SegmentRelocator(map, config, ro.segment()).relocate(obs);
     if (fused) {
       LocalMapConfig lc = ro.segment().local_map;  // as segment relocation builds it
-      lc.beta = config.beta;
+      lc.use(config.sensor);
       lc.max_range = std::min(lc.max_range, config.max_range);
       local = build_local_map(obs, lc).feature_map();  // may be empty: nothing is drawn
     }
   }
-  rc.beta = ro.config(vm, SonarLog{}).beta;
+  rc.beta = ro.config(vm, SonarLog{}).sensor.cone(TargetType::Plane);
   if (record) result = to_relocation_result(*record, map, obs, vm["result"].as<std::string>());
   in.observations = obs;
   if (record || vm.count("log")) in.result = &result;

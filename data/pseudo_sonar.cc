@@ -113,6 +113,17 @@ const char* to_string(PseudoEchoKind k) {
   return "?";
 }
 
+SensorModel PseudoSonarConfig::sensor_model() const {
+  SensorModel m;
+  m.response(TargetType::Plane) = {plane_beta, 1.0};
+  m.response(TargetType::Corner) = {corner_beta, 1.0};
+  m.response(TargetType::Edge) = {edge_beta, 1.0};
+  m.response(TargetType::Cylinder) = {cylinder_beta, 1.0};
+  m.sigma0 = std::max(range_sigma, 0.01);
+  m.sigma_per_metre = range_sigma_per_metre;
+  return m;
+}
+
 void PseudoSonarConfig::validate() const {
   scan.validate();
   auto require = [](bool ok, const std::string& what) {

@@ -35,6 +35,14 @@
 // logs that is 10 or 11 of a B21's 24 sonars: -75..+75 degrees for a 361-beam scan (-90..+90),
 // -75..+60 for a 180-beam one (-90..+89: the +75 sonar's lobe would reach +90).
 //
+// Its own sensor model (geometry/sensor_model.h; PseudoSonarConfig::sensor_model()): the cones
+// above per type, detection 1 within them (no drop-outs; edges only up to edge_max_range),
+// sigma = max(range_sigma, 1 cm: the laser's own noise) + range_sigma_per_metre * R, and as
+// outliers the clutter echoes (people, chairs) and what the extracted map lacks. With the
+// defaults that is SensorModel::polaroid()'s cones and noise: the relocator's default model is
+// this pseudo-sonar's, and `echoloc calibrate` on a real log measures how far the map and the
+// log depart from it (docs/sensor-model.md).
+//
 // Truth is the scan's pose (SLAM-corrected in the Radish logs). Those logs carry no raw
 // odometry, so odometry is derived from the increments of the truth with data/odometry.h's
 // drift model (OdometryConfig; seeded).
@@ -49,6 +57,7 @@
 #include "data/carmen.h"
 #include "data/odometry.h"
 #include "data/sonar_log.h"
+#include "geometry/sensor_model.h"
 #include "maps/scan_lines.h"
 
 namespace echoloc {
@@ -67,6 +76,9 @@ struct PseudoSonarConfig {
   double laser_max_range = 50.0;              // metres: laser readings at or beyond (or the scan's max) are no return
   double range_sigma = 0.0, range_sigma_per_metre = 0.01;  // added noise, metres and per metre
   ScanLinesConfig scan;                                    // how the laser scan is cut into structure
+
+  // The model this pseudo-sonar realises (see the header comment); outlier_rate is the default's.
+  SensorModel sensor_model() const;
 
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;

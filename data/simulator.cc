@@ -161,6 +161,17 @@ SonarModel SimulatorConfig::model_for(TargetType t) const {
 
 SimulatorConfig SimulatorConfig::ideal() { return SimulatorConfig{}; }
 
+SensorModel SimulatorConfig::sensor_model() const {
+  SensorModel m;
+  for (TargetType t : {TargetType::Plane, TargetType::Corner, TargetType::Edge, TargetType::Cylinder}) {
+    m.response(t).cone = model_for(t).beta;
+    m.response(t).detection = (1.0 - response(t).miss) * (1.0 - dropout);
+  }
+  m.sigma0 = std::max(range_sigma, 0.001);
+  m.sigma_per_metre = range_sigma_per_metre;
+  return m;
+}
+
 SimulatorConfig SimulatorConfig::realistic() {
   constexpr double deg = kPi / 180.0;
   SimulatorConfig c;

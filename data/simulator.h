@@ -55,6 +55,7 @@
 
 #include "geometry/pose2.h"
 #include "geometry/scene.h"
+#include "geometry/sensor_model.h"
 #include "geometry/sonar_model.h"
 
 namespace echoloc {
@@ -100,6 +101,11 @@ struct SimulatorConfig {
   const EchoResponse& response(TargetType t) const;
   // The cone and range limits used for targets of type t (zeros of EchoResponse resolved).
   SonarModel model_for(TargetType t) const;
+  // The sensor model (geometry/sensor_model.h) this configuration simulates: each type's cone,
+  // its detection (1 - miss) (1 - dropout), the noise sigma0 + k R (sigma0 at least 1 mm, as
+  // a model needs a positive one). outlier_rate is left at the default: it follows from the
+  // world (multipath, crosstalk, clutter), not from the configuration alone.
+  SensorModel sensor_model() const;
 
   // The default: first echo, one cone for all types, 1 cm noise, 5 % drop-outs.
   static SimulatorConfig ideal();

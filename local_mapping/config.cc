@@ -13,6 +13,8 @@ void LocalMapConfig::validate() const {
   };
   const auto finite = [](double v) { return std::isfinite(v); };
   require(finite(beta) && beta > 0.0 && beta < std::numbers::pi, "beta must be in (0, pi) radians");
+  require(finite(point_beta) && point_beta >= 0.0 && point_beta < std::numbers::pi,
+          "point_beta must be 0 (beta) or in (0, pi) radians");
   require(finite(range_tolerance) && range_tolerance > 0.0, "range_tolerance must be > 0 (metres)");
   require(finite(range_tolerance_per_metre) && range_tolerance_per_metre >= 0.0,
           "range_tolerance_per_metre must be >= 0");

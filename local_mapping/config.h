@@ -2,14 +2,24 @@
 // Configuration of local-map building (local_mapping/local_map.h), with documented defaults.
 #include <numbers>
 
+#include "geometry/sensor_model.h"
+
 namespace echoloc {
 
 struct LocalMapConfig {
   static constexpr double kDeg = std::numbers::pi / 180.0;
 
-  // Visibility angle of a sonar, full width (as RelocationConfig::beta): a return constrains
-  // its target to lie within +-beta/2 of the sensor axis (Eq. 3.2). (0, pi).
+  // Visibility angles of a sonar, full width (as RelocationConfig::sensor): a return constrains
+  // its target to lie within +-beta/2 of the sensor axis (Eq. 3.2), beta for walls and
+  // point_beta for corners, edges and cylinders (0: beta). (0, pi). use() sets both from a
+  // sensor model (the plane cone, the widest point cone).
   double beta = 50.0 * kDeg;
+  double point_beta = 0.0;
+  double point_cone() const { return point_beta > 0.0 ? point_beta : beta; }
+  void use(const SensorModel& sensor) {
+    beta = sensor.cone(TargetType::Plane);
+    point_beta = sensor.widest_point_cone();
+  }
   // A return is consistent with a feature when its range is within this tolerance of the
   // feature's predicted range: range_tolerance + range_tolerance_per_metre * R
   // + drift_per_metre * (odometry path from the return's frame to the last frame), metres.

@@ -25,8 +25,9 @@ struct Hypothesis {
   std::array<int, 2> pair = {-1, -1};  // the two rays that proposed it
 };
 
-bool agrees(const Hypothesis& h, const Ray& r, double cos_half) {
-  return h.plane ? fusion::agrees(h.line, r, cos_half) : fusion::agrees(h.p, r, cos_half, h.radius);
+// cos_half: of the plane cone; cos_point_half: of the point cone.
+bool agrees(const Hypothesis& h, const Ray& r, double cos_half, double cos_point_half) {
+  return h.plane ? fusion::agrees(h.line, r, cos_half) : fusion::agrees(h.p, r, cos_point_half, h.radius);
 }
 
 // Uniform grid over sensor positions, for the rays near a place.
@@ -65,7 +66,9 @@ class Builder {
   Builder(std::span<const Observation> observations, const LocalMapConfig& config)
       : config_(config),
         cos_half_(std::cos(0.5 * config.beta)),
-        cos_beta_(std::cos(config.beta)),
+        cos_point_half_(std::cos(0.5 * config.point_cone())),
+        widest_(std::max(config.beta, config.point_cone())),
+        cos_beta_(std::cos(widest_)),
         near_reach_(2.0 * std::numbers::sqrt2 * config.max_pair_baseline * (1.0 + 1e-9)) {
     for (int k = 0; k < int(observations.size()); ++k) {
       const Observation& o = observations[k];
@@ -169,7 +172,7 @@ class Builder {
     if (std::abs(a.range - b.range) > baseline + a.tolerance + b.tolerance) return;
     // Both cones must hold the target: their axes differ by at most beta, plus the angle the
     // baseline subtends at the target (points).
-    const double spread = config_.beta + baseline / std::min(a.range, b.range);
+    const double spread = widest_ + baseline / std::min(a.range, b.range);
     // (cos(spread) <= cos(beta): only axes further apart than beta need it.)
     if (const double dot = a.u.dot(b.u); dot < cos_beta_ && spread < std::numbers::pi && dot < std::cos(spread)) return;
     Line lines[2];
@@ -185,14 +188,15 @@ class Builder {
       h.pair = {i, j};
       h.plane = false;
       h.p = points[t];
-      if (point_in_cone(h.p, a, cos_half_) && point_in_cone(h.p, b, cos_half_)) vote(h, near, near_by_sector);
+      if (point_in_cone(h.p, a, cos_point_half_) && point_in_cone(h.p, b, cos_point_half_))
+        vote(h, near, near_by_sector);
     }
   }
 
   // The rays near the pair agreeing with h (this loop is most of the local map's time).
   void vote(const Hypothesis& h, const std::vector<int>& near, const BySector& near_by_sector) {
     int votes = 0;
-    const auto point_votes = [&](int k) { votes += fusion::agrees(h.p, rays_[k], cos_half_, h.radius); };
+    const auto point_votes = [&](int k) { votes += fusion::agrees(h.p, rays_[k], cos_point_half_, h.radius); };
     if (h.plane) {
       near_by_sector.near_axis(h.line.n, config_.beta,
                                [&](int k) { votes += fusion::agrees(h.line, rays_[k], cos_half_); });
@@ -200,7 +204,7 @@ class Builder {
       // The near rays' sensors lie within near_reach_ of the pair's first, so the direction
       // from any of them to the point is within asin(near_reach_ / |to|) of `to`: only axes
       // within beta/2 of that can hold the point in their cone.
-      near_by_sector.near_axis(to, config_.beta + 2.0 * std::asin(near_reach_ / to.norm()), point_votes);
+      near_by_sector.near_axis(to, config_.point_cone() + 2.0 * std::asin(near_reach_ / to.norm()), point_votes);
     } else {
       for (int k : near) point_votes(k);
     }
@@ -220,7 +224,7 @@ class Builder {
       return out;
     }
     for (int k = 0; k < int(rays_.size()); ++k)
-      if (!assigned_[k] && agrees(h, rays_[k], cos_half_)) out.push_back(k);
+      if (!assigned_[k] && agrees(h, rays_[k], cos_half_, cos_point_half_)) out.push_back(k);
     return out;
   }
 
@@ -413,8 +417,10 @@ class Builder {
   static constexpr double kMinPlaneLength = 0.10;
 
   const LocalMapConfig& config_;
-  const double cos_half_;
-  const double cos_beta_;
+  const double cos_half_;        // of the plane cone
+  const double cos_point_half_;  // of the point cone
+  const double widest_;          // the wider of the two cones
+  const double cos_beta_;        // its cosine
   // How far apart a ray's sensor and those of its near rays can be (the 3 x 3 grid cells of
   // max_pair_baseline around it), a little more for rounding.
   const double near_reach_;

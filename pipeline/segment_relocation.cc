@@ -14,7 +14,7 @@ namespace echoloc {
 namespace {
 
 SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) {
-  segment.local_map.beta = config.beta;
+  segment.local_map.use(config.sensor);
   segment.local_map.max_range = std::min(segment.local_map.max_range, config.max_range);
   segment.local_map.validate();
   for (const auto& [name, share] :

@@ -16,9 +16,15 @@ bool finite(double v) { return std::isfinite(v); }
 
 }  // namespace
 
+double RelocationConfig::bearing_sigma_for(TargetType t) const {
+  return bearing_sigma > 0.0 ? bearing_sigma : sensor.cone(t) / std::sqrt(12.0);
+}
+
 void RelocationConfig::validate() const {
-  require(finite(range_tolerance) && range_tolerance > 0.0, "range_tolerance (r_e)", "a positive number of metres");
-  require(finite(beta) && beta > 0.0 && beta < std::numbers::pi, "beta", "between 0 and 180 degrees");
+  sensor.validate();
+  require(finite(range_tolerance) && range_tolerance >= 0.0, "range_tolerance (r_e)",
+          "zero (from the noise model) or a positive number of metres");
+  require(finite(gate_sigmas) && gate_sigmas > 0.0, "gate_sigmas", "positive");
   require(min_matches >= 2, "min_matches (N)", "at least 2");
   require(delta >= 0, "delta", "zero or more");
   require(finite(cluster_xy) && cluster_xy > 0.0, "cluster_xy (x_e, y_e)", "a positive number of metres");
@@ -27,9 +33,7 @@ void RelocationConfig::validate() const {
   require(finite(min_range) && min_range >= 0.0, "min_range", "zero or more metres");
   require(finite(max_range) && max_range > min_range && max_range <= 1000.0, "max_range",
           "above min_range and at most 1000 m");
-  require(finite(range_sigma) && range_sigma > 0.0, "range_sigma", "a positive number of metres");
-  require(finite(range_sigma_per_metre) && range_sigma_per_metre >= 0.0, "range_sigma_per_metre", "zero or more");
-  require(finite(bearing_sigma) && bearing_sigma > 0.0, "bearing_sigma", "a positive angle");
+  require(finite(bearing_sigma) && bearing_sigma >= 0.0, "bearing_sigma", "zero (from the cones) or a positive angle");
   require(finite(angle_sigma) && angle_sigma > 0.0, "angle_sigma", "a positive angle");
   require(finite(loss_scale) && loss_scale > 0.0, "loss_scale", "positive");
   require(refine_rounds >= 1 && refine_rounds <= 100, "refine_rounds", "between 1 and 100");

@@ -3,6 +3,8 @@
 // are the thesis's control parameters (section 3.2, Algorithm 1 lines 8-14).
 #include <numbers>
 
+#include "geometry/sensor_model.h"
+
 namespace echoloc {
 
 enum class RobustLoss { None, Huber, Cauchy };
@@ -10,8 +12,15 @@ enum class RobustLoss { None, Huber, Cauchy };
 struct RelocationConfig {
   static constexpr double kDeg = std::numbers::pi / 180.0;
 
-  double range_tolerance = 0.10;       // r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3)
-  double beta = 50.0 * kDeg;           // visibility angle, full width (Eq. 3.2)
+  // The sonar (geometry/sensor_model.h): the cone of each target type (Eq. 3.2), the range
+  // noise sigma(R) = sigma0 + k R that gates Eq. 3.3 and weighs refinement. --beta-deg gives
+  // the thesis's single cone (SensorModel::single).
+  SensorModel sensor;
+  // r_e, metres: |R_hat - R| <= r_e is a match (Eq. 3.3). 0 (the default): the gate follows
+  // the noise model, gate_sigmas * sigma(R), 3 cm + 3 % of R with the default model; > 0: the
+  // thesis's fixed r_e (0.10 m before the sensor model). Measured in docs/sensor-model.md.
+  double range_tolerance = 0.0;
+  double gate_sigmas = 3.0;            // the model gate's width in range sigmas (range_tolerance 0)
   int min_matches = 6;                 // N: fewest matched returns for a solution
   int delta = 0;                       // Delta: keep solutions within Delta matches of the best
   double cluster_xy = 0.10;            // x_e = y_e, metres (step 5)
@@ -23,15 +32,13 @@ struct RelocationConfig {
   // per-map pairing index; relocate() throws InputError for a frame whose sensors are wider.
   double max_sensor_spacing = 1.0;
 
-  // Step 4, least squares (relocation/refine.h). A range R weighs 1 / (range_sigma +
-  // range_sigma_per_metre * R) (Polaroid sonar: about 1 cm plus 1 % of range, the speed of
-  // sound drifting with temperature); each return's bearing off its sensor axis weighs
-  // 1 / bearing_sigma, the spread of a bearing uniform over the 50 deg cone (50 / sqrt(12));
+  // Step 4, least squares (relocation/refine.h). A range R weighs 1 / sensor.sigma(R)
+  // (Polaroid sonar: about 1 cm plus 1 % of range, the speed of sound drifting with
+  // temperature); each return's bearing off its sensor axis weighs 1 / bearing_sigma, by
+  // default (0) the spread of a bearing uniform over its target type's cone (cone / sqrt(12));
   // leaving a cone (Eq. 3.2) costs (excess angle / angle_sigma)^2. Measured on the realistic
   // simulator (50 museum scans), the range-growing sigma raised correct poses from 39 to 44.
-  double range_sigma = 0.01;  // metres
-  double range_sigma_per_metre = 0.01;
-  double bearing_sigma = 14.43 * kDeg;
+  double bearing_sigma = 0.0;  // radians; 0: cone / sqrt(12) of the matched target's type
   double angle_sigma = 1.0 * kDeg;
   RobustLoss loss = RobustLoss::Huber;  // on range residuals, scale `loss_scale` (in sigmas)
   double loss_scale = 2.0;
@@ -49,6 +56,15 @@ struct RelocationConfig {
   // trial poses a segment verifies (Relocator::verify). The result is identical for any count.
   // 0: all cores. >= 0.
   int threads = 0;
+
+  // The match gate r_e(R) of Eq. 3.3 for a return of range R (see range_tolerance), and its
+  // largest value, at max_range (the per-map pairing index and clearances are sized by it).
+  double gate(double range) const {
+    return range_tolerance > 0.0 ? range_tolerance : gate_sigmas * sensor.sigma(range);
+  }
+  double max_gate() const { return gate(max_range); }
+  // The bearing residual's sigma for a target of type t (refinement).
+  double bearing_sigma_for(TargetType t) const;
 
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;

@@ -104,15 +104,26 @@ double face_distance(const Face& a, const Face& b) {
   return std::max(0.0, point_segment_distance(circ.a, seg.a, seg.b) - circ.radius);
 }
 
-std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range) {
+std::vector<Echo> make_echoes(std::span<const Observation> obs, const RelocationConfig& config) {
   std::vector<Echo> echoes;
   for (int k = 0; k < static_cast<int>(obs.size()); ++k) {
     const Observation& o = obs[k];
-    if (!(o.range >= min_range && o.range <= max_range)) continue;
-    echoes.push_back(
-        {o.sensor.translation(), o.sensor.theta, {std::cos(o.sensor.theta), std::sin(o.sensor.theta)}, o.range, k});
+    if (!(o.range >= config.min_range && o.range <= config.max_range)) continue;
+    echoes.push_back({o.sensor.translation(),
+                      o.sensor.theta,
+                      {std::cos(o.sensor.theta), std::sin(o.sensor.theta)},
+                      o.range,
+                      k,
+                      config.gate(o.range)});
   }
   return echoes;
+}
+
+std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range) {
+  RelocationConfig config;
+  config.min_range = min_range;
+  config.max_range = max_range;
+  return make_echoes(obs, config);
 }
 
 namespace {
@@ -136,29 +147,34 @@ void arc_distances(const Eigen::Vector2d& w, double r, const Eigen::Vector2d& u,
 // The interval of h (EchoPair::wall_lo, wall_hi) for a point heard by `point` and a wall by
 // `wall`.
 void in_front_of_wall(const Echo& point, const Echo& wall, const RelocationConfig& config, double& lo, double& hi) {
-  // cos(psi - phi) over psi - phi within beta of a_wall - a_point.
-  const double delta = std::abs(wrap_angle(wall.heading - point.heading)), beta = config.beta;
+  // cos(psi - phi) over psi - phi within half of each cone of a_wall - a_point.
+  const double delta = std::abs(wrap_angle(wall.heading - point.heading));
+  const double beta = config.sensor.half_cone(TargetType::Plane) + 0.5 * config.sensor.widest_point_cone();
   const double c0 = std::cos(delta - beta), c1 = std::cos(delta + beta);
   const double cos_hi = delta <= beta ? 1.0 : std::max(c0, c1);
   const double cos_lo = delta >= std::numbers::pi - beta ? -1.0 : std::min(c0, c1);
-  const double re = config.range_tolerance, spacing = (wall.s - point.s).norm();
+  const double spacing = (wall.s - point.s).norm();
   lo = std::numeric_limits<double>::infinity();
   hi = -lo;
-  for (double rho : {point.range - re, point.range + re})
+  for (double rho : {point.range - point.gate, point.range + point.gate})
     for (double c : {cos_lo, cos_hi}) {
       lo = std::min(lo, -rho * c);
       hi = std::max(hi, -rho * c);
     }
-  lo += wall.range - re - spacing - 1e-6;
-  hi += wall.range + re + spacing + 1e-6;
+  lo += wall.range - wall.gate - spacing - 1e-6;
+  hi += wall.range + wall.gate + spacing + 1e-6;
 }
 
 }  // namespace
 
 EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& config)
-    : e1(e1), e2(e2), spacing((e1.s - e2.s).norm()), cos_beta(std::cos(config.beta)) {
-  // Directions phi1 all round (the heading is free); phi2 within beta of phi1 + (a2 - a1),
-  // the union over the headings at which both cones hold their targets.
+    : e1(e1), e2(e2), spacing((e1.s - e2.s).norm()) {
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b)
+      cos_agree[a][b] = std::cos(config.sensor.types[a].cone * 0.5 + config.sensor.types[b].cone * 0.5);
+  // Directions phi1 all round (the heading is free); phi2 within beta (the widest point cone)
+  // of phi1 + (a2 - a1), the union over the headings at which both cones hold their targets.
+  const double beta = config.sensor.widest_point_cone();
   constexpr int kSamples = 360;
   const double step = 2.0 * std::numbers::pi / kSamples;
   const Eigen::Vector2d c = e1.s - e2.s;
@@ -168,11 +184,11 @@ EchoPair::EchoPair(const Echo& e1, const Echo& e2, const RelocationConfig& confi
   for (int k = 0; k < kSamples; ++k) {
     const Eigen::Vector2d v1(std::cos(k * step), std::sin(k * step));
     const Eigen::Vector2d axis2(turn.x() * v1.x() - turn.y() * v1.y(), turn.y() * v1.x() + turn.x() * v1.y());
-    arc_distances(c + e1.range * v1, e2.range, axis2, config.beta, point_lo, point_hi);
+    arc_distances(c + e1.range * v1, e2.range, axis2, beta, point_lo, point_hi);
   }
   // Between samples the distance moves at most (R1 + R2) per radian of phi1 (w turns at R1,
-  // the arc at R2); each range may be off by r_e; and a micrometre for rounding.
-  const double slack = (e1.range + e2.range) * 0.5 * step + 2.0 * config.range_tolerance + 1e-6;
+  // the arc at R2); each range may be off by its gate; and a micrometre for rounding.
+  const double slack = (e1.range + e2.range) * 0.5 * step + e1.gate + e2.gate + 1e-6;
   point_lo = std::max(0.0, point_lo - slack);
   point_hi += slack;
   in_front_of_wall(e1, e2, config, wall_lo[0], wall_hi[0]);
@@ -190,9 +206,9 @@ std::vector<const Echo*> echoes_by_observation(std::span<const Echo> echoes) {
 bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config) {
   const Echo &e1 = pair.e1, &e2 = pair.e2;
   // Binary angle constraint: both planes imply a robot heading, theta_t - theta_s, within
-  // beta/2 each; they must agree within beta.
+  // half the plane cone each; they must agree within the cone.
   if (f1.is_plane() && f2.is_plane() &&
-      std::abs(wrap_angle((f1.alpha - e1.heading) - (f2.alpha - e2.heading))) > config.beta)
+      std::abs(wrap_angle((f1.alpha - e1.heading) - (f2.alpha - e2.heading))) > config.sensor.cone(TargetType::Plane))
     return false;
   // Binary distance constraint: two points' distance within what the cones allow (a cylinder
   // is heard at its surface, up to its radius nearer than its centre).
@@ -207,7 +223,7 @@ bool binary_constraints(const EchoPair& pair, const Face& f1, const Face& f2, co
     if (h + point.radius < pair.wall_lo[k] || h - point.radius > pair.wall_hi[k]) return false;
   }
   // Visibility regions: the loci of the two sensors must come within the sensors' spacing.
-  return locus_distance(locus(e1, f1), locus(e2, f2)) <= pair.spacing + 2.0 * config.range_tolerance;
+  return locus_distance(locus(e1, f1), locus(e2, f2)) <= pair.spacing + e1.gate + e2.gate;
 }
 
 bool binary_constraints(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2,
@@ -290,10 +306,10 @@ Intersections positions_at(const Echo& e1, const Face& f1, const Echo& e2, const
   return intersect(position_constraint(e1, f1, H.x(), H.y()), position_constraint(e2, f2, H.x(), H.y()), slack);
 }
 
-// generate_locations with cos(beta) given: the headings of the two returns must agree that well.
-int locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const RelocationConfig& config,
-              double agree, TrialPose out[2]) {
-  const double slack = config.range_tolerance;
+// generate_locations with the agreement given (cos of the two half cones): the headings of the
+// two returns must agree that well.
+int locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, double agree, TrialPose out[2]) {
+  const double slack = std::max(e1.gate, e2.gate);
   int n = 0;
   auto emit = [&](const Eigen::Vector2d& P, const Heading& H) { out[n++] = {P, H}; };
   if (f1.is_plane() && f2.is_plane()) {
@@ -323,7 +339,7 @@ int locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, co
     }
   }
   // Trial heading: the mean of the headings at which each sensor looks straight at its target;
-  // they must agree within beta (Eq. 3.2 for both at one heading). Then P again at that heading.
+  // they must agree within the two half cones (Eq. 3.2 for both at one heading). Then P again at that heading.
   for (int k = 0; k < start.count; ++k) {
     const Eigen::Vector2d P = start.p[k];
     const Heading h1 = heading_towards(e1, f1, P, start_heading[k]), h2 = heading_towards(e2, f2, P, start_heading[k]);
@@ -340,12 +356,14 @@ int locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, co
 
 int generate_locations(const Echo& e1, const Face& f1, const Echo& e2, const Face& f2, const RelocationConfig& config,
                        TrialPose out[2]) {
-  return locations(e1, f1, e2, f2, config, std::cos(config.beta), out);
+  const double agree = std::cos(config.sensor.half_cone(f1.type) + config.sensor.half_cone(f2.type));
+  return locations(e1, f1, e2, f2, agree, out);
 }
 
 int generate_locations(const EchoPair& pair, const Face& f1, const Face& f2, const RelocationConfig& config,
                        TrialPose out[2]) {
-  return locations(pair.e1, f1, pair.e2, f2, config, pair.cos_beta, out);
+  (void)config;
+  return locations(pair.e1, f1, pair.e2, f2, pair.cos_agree[static_cast<int>(f1.type)][static_cast<int>(f2.type)], out);
 }
 
 PlacedPose::PlacedPose(const Pose2& p) : P(p.x, p.y), c(std::cos(p.theta)), s(std::sin(p.theta)) {}

@@ -55,8 +55,12 @@ struct Echo {
   Eigen::Vector2d u{1, 0};  // unit vector along that axis
   double range = 0;         // R
   int observation = 0;      // index into the observations
+  double gate = 0.10;       // r_e for this return: RelocationConfig::gate(R) (Eq. 3.3)
 };
 
+// The returns within config's range limits, each with its gate.
+std::vector<Echo> make_echoes(std::span<const Observation> obs, const RelocationConfig& config);
+// The same with a default config's gate and the given limits.
 std::vector<Echo> make_echoes(std::span<const Observation> obs, double min_range, double max_range);
 
 // The echoes by observation index (nullptr where an observation made none): matches name
@@ -72,26 +76,29 @@ struct EchoPair {
   // How far apart two points (corners, edges, cylinder surfaces) can be if e1 heard one and
   // e2 the other at a pose step 2 accepts: in the robot frame each lies within r_e of its
   // range R_i from its sensor s_i, in a direction phi_i whose offsets from the sensor axes
-  // differ by at most beta (Eq. 3.2 at one heading, as step 2 tests it):
+  // differ by at most beta, the widest point cone (Eq. 3.2 at one heading, as step 2 tests it):
   //   |p1 - p2| = |s1 + rho1 v(phi1) - s2 - rho2 v(phi2)|,  |rho_i - R_i| <= r_e.
   // An interval that contains every such distance (sampled in phi1, the nearest and farthest
   // phi2 in closed form, widened by the sampling's Lipschitz bound).
   double point_lo, point_hi;
   // How far a point heard by one lies in front of the wall heard by the other (its distance
   // from the wall's line, positive on the side the wall faces), at such a pose: with the wall
-  // seen along psi and the point along phi, psi - phi is fixed within beta of a_wall - a_point,
+  // seen along psi and the point along phi, psi - phi is fixed within (plane cone + widest
+  // point cone) / 2 of a_wall - a_point,
   //   h = rho_wall + m(psi) . (s_wall - s_point) - rho_point cos(psi - phi),
   // in closed form. [0]: e1 heard the point, e2 the wall; [1]: the other way round.
   double wall_lo[2], wall_hi[2];
-  double cos_beta;  // cos(beta), for generate_locations
+  // cos(half cone of type a + half cone of type b), by TargetType: how well the headings at
+  // which the two sensors look straight at their targets must agree (generate_locations).
+  double cos_agree[4][4];
 };
 
 // The binary constraints for the pairings e1:f1, e2:f2 (section 3.2, step 1):
 //  - binary angle constraint (plane-plane): the headings each plane implies, theta_t - theta_s,
-//    agree within beta;
+//    agree within the plane cone (half a cone each, Eq. 3.2);
 //  - visibility regions: sensor 1 lies on the locus at range R1 in front of f1 (an offset copy
 //    of a plane segment, a circle around a point), sensor 2 likewise; the loci must come within
-//    |s1 - s2| (+ r_e slack) of each other, since the sensors are rigidly mounted;
+//    |s1 - s2| (+ both gates' slack) of each other, since the sensors are rigidly mounted;
 //  - binary distance constraints: two points' distance lies in EchoPair::point_lo .. point_hi,
 //    a point's distance in front of a wall in wall_lo .. wall_hi (both widened by cylinders'
 //    radii). Exact with respect to step 2: a pairing they reject has no feasible trial pose.

@@ -17,13 +17,14 @@ double Matcher::offset_of(const PlacedPose& robot, const std::vector<const Echo*
 bool Matcher::candidate(const PlacedPose& robot, const Echo& e, int target, const HeadingInterval& h,
                         Candidate& c) const {
   const Eigen::Vector2d s = robot.sensor(e);
-  const Prediction p = reflection(s, scene_.targets()[target]);
+  const Target& t = scene_.targets()[target];
+  const Prediction p = reflection(s, t);
   if (!p.visible()) return false;
   const double error = std::abs(p.range - e.range);
-  if (error > config_.range_tolerance) return false;  // Eq. 3.3
-  const double offset = robot.offset(e, p.point - s), half = 0.5 * config_.beta;
+  if (error > e.gate) return false;  // Eq. 3.3
+  const double offset = robot.offset(e, p.point - s), half = config_.sensor.half_cone(t.type);
   if (offset - half > h.hi || offset + half < h.lo) return false;  // Eq. 3.2 for no heading in h
-  c = {error, p.range, target, offset, p.point};
+  c = {error, p.range, target, offset, half, p.point};
   return true;
 }
 
@@ -32,15 +33,14 @@ bool Matcher::visible(const PlacedPose& robot, const Echo& e, const Candidate& c
 }
 
 void Matcher::accept(const Echo& e, const Candidate& c, HeadingInterval& h, std::vector<Match>& matches) const {
-  const double half = 0.5 * config_.beta;
-  h.lo = std::max(h.lo, c.offset - half);
-  h.hi = std::min(h.hi, c.offset + half);
+  h.lo = std::max(h.lo, c.offset - c.half);
+  h.hi = std::min(h.hi, c.offset + c.half);
   matches.push_back({e.observation, c.target, e.range - c.predicted});
 }
 
 Matcher::Sweep Matcher::sweep(const HeadingInterval& h) const {
   if (!h.bounded()) return {{1.0, 0.0}, {1.0, 0.0}, 2.0 * std::numbers::pi};
-  const double half = 0.5 * config_.beta, lo = h.lo - half;
+  const double half = widest_half_, lo = h.lo - half;
   const double span = std::max(0.0, h.hi + half - lo);  // empty h: no width, and none passes
   return {{std::cos(lo), std::sin(lo)}, {std::cos(lo + span), std::sin(lo + span)}, span};
 }
@@ -48,9 +48,9 @@ Matcher::Sweep Matcher::sweep(const HeadingInterval& h) const {
 void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingInterval& h, const Sweep& bearings,
                          const std::vector<Match>& matches, std::vector<Candidate>& out) const {
   out.clear();
-  const double re = config_.range_tolerance;
-  // Reflection points whose bearing some heading in h puts within beta/2 of the axis (Eq. 3.2),
-  // at ranges within r_e of R (Eq. 3.3).
+  const double re = e.gate;
+  // Reflection points whose bearing some heading in h puts within the widest half cone of the
+  // axis (Eq. 3.2), at ranges within the gate r_e of R (Eq. 3.3).
   const Eigen::Vector2d axis = robot.axis(e);
   const auto turn = [&](const Eigen::Vector2d& v) {
     return Eigen::Vector2d(axis.x() * v.x() - axis.y() * v.y(), axis.x() * v.y() + axis.y() * v.x());
@@ -129,9 +129,9 @@ HeadingInterval Matcher::heading_interval(const Pose2& pose, std::span<const Ech
   const PlacedPose robot(pose);
   const std::vector<const Echo*> by_observation = echoes_by_observation(echoes);
   HeadingInterval h;
-  const double half = 0.5 * config_.beta;
   for (const Match& m : matches) {
     const double offset = offset_of(robot, by_observation, m);
+    const double half = config_.sensor.half_cone(scene_.targets()[m.target].type);
     h.lo = std::max(h.lo, offset - half);
     h.hi = std::min(h.hi, offset + half);
   }

@@ -3,7 +3,8 @@
 // prediction and matching of the other returns.
 //
 // The heading is carried as an interval, not a point: sensor k matched to a target at bearing
-// theta_t constrains the robot heading to theta_t - theta_s,k +- beta/2 (Eq. 3.2). Every match
+// theta_t constrains the robot heading to theta_t - theta_s,k +- beta/2 (Eq. 3.2), beta the
+// cone of the target's type (config.sensor). Eq. 3.3's gate r_e is each return's Echo::gate. Every match
 // narrows the interval; a candidate whose cone misses it is rejected. The trial heading handed
 // to refinement is the mean bearing offset of the matches (the thesis's rule), kept inside it.
 #include <span>
@@ -25,7 +26,8 @@ struct HeadingInterval {
 
 class Matcher {
  public:
-  Matcher(const Scene& scene, const RelocationConfig& config) : scene_(scene), config_(config) {}
+  Matcher(const Scene& scene, const RelocationConfig& config)
+      : scene_(scene), config_(config), widest_half_(0.5 * config.sensor.widest_cone()) {}
 
   // Step 2: is the trial pose feasible for its generating pairings e1:t1 and e2:t2? Each
   // target must be on its reflecting side (free side, segment, wedge), at range R within r_e,
@@ -55,12 +57,13 @@ class Matcher {
     double predicted;  // R_hat
     int target;
     double offset;  // robot heading offset at which the sensor looks straight at the target
+    double half;    // half the cone of the target's type
     Eigen::Vector2d point;
   };
   // The candidate e:target if it passes Eq. 3.3 and Eq. 3.2 for some heading in h (no occlusion).
   bool candidate(const PlacedPose& robot, const Echo& e, int target, const HeadingInterval& h, Candidate& c) const;
   // The bearings of reflection points, relative to a sensor's axis, that some heading in h puts
-  // within beta/2 of the axis (Eq. 3.2): from `lo`, `span` radians counter-clockwise (a whole
+  // within the widest half cone of the axis (Eq. 3.2): from `lo`, `span` radians counter-clockwise (a whole
   // turn for an unbounded h), as unit vectors, so that each return's sector is turned to its
   // axis without trigonometry.
   struct Sweep {
@@ -79,6 +82,7 @@ class Matcher {
 
   const Scene& scene_;
   const RelocationConfig& config_;
+  double widest_half_;  // half the widest cone over the target types
 };
 
 }  // namespace echoloc

@@ -72,8 +72,9 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
     const Echo* e = by_observation[m.observation];
     const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
     terms.emplace_back(e, t);
-    ranges.emplace_back(*e, t, config.range_sigma + config.range_sigma_per_metre * e->range);
-    bearings.emplace_back(*e, t, config.beta, config.bearing_sigma, config.angle_sigma);
+    const TargetType type = scene.targets()[m.target].type;
+    ranges.emplace_back(*e, t, config.sensor.sigma(e->range));
+    bearings.emplace_back(*e, t, config.sensor.cone(type), config.bearing_sigma_for(type), config.angle_sigma);
   }
   std::unique_ptr<ceres::LossFunction> loss;
   if (config.loss == RobustLoss::Huber) loss = std::make_unique<ceres::HuberLoss>(config.loss_scale);

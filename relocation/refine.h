@@ -5,18 +5,17 @@
 //
 // For a return of range R from the sensor mounted at (s, theta_s) on the robot, with the
 // robot at pose (P, theta), the sensor is at p = P + R(theta) s and the residuals are
-//   range:  (R - R_hat(p)) / range_sigma,  R_hat = n . p - c         (plane face n . x = c)
+//   range:  (R - R_hat(p)) / sigma(R),     R_hat = n . p - c         (plane face n . x = c)
 //                                          R_hat = |p - q| - r       (corner, edge: r = 0;
 //                                                                     cylinder: radius r)
 //   bearing: e / bearing_sigma,  e = wrap(theta + theta_s - theta_t)
 //   cone:    max(0, |e| - beta/2) / angle_sigma                           (Eq. 3.2)
-// with theta_t the bearing of the target from p. Ranges say little about heading: sensors on
-// a ring look along their own offset, so turning the robot moves them across their line of
-// sight. Heading comes from the bearings: the thesis takes the trial angle as "the mean of the
-// angle to each target", and the bearing term does the same inside the least squares, weighed
-// against the ranges (which win where they carry heading, e.g. the long lever arms of a
-// segment's vantage points). The cone term keeps every matched sensor within hearing of its
-// target.
+// with theta_t the bearing of the target from p, sigma(R) the sensor model's range noise and
+// beta the cone of the target's type (config.sensor, geometry/sensor_model.h). Ranges say little about heading: sensors
+// on a ring look along their own offset, so turning the robot moves them across their line of sight. Heading comes from
+// the bearings: the thesis takes the trial angle as "the mean of the angle to each target", and the bearing term does
+// the same inside the least squares, weighed against the ranges (which win where they carry heading, e.g. the long
+// lever arms of a segment's vantage points). The cone term keeps every matched sensor within hearing of its target.
 #include <span>
 #include <vector>
 

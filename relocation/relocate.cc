@@ -160,7 +160,7 @@ Relocator::Relocator(Scene scene, const RelocationConfig& config)
   config_.validate();
   // Two returns of one frame are at most 2 max_range + sensor spacing apart: only faces that
   // close can be paired (the distance binary constraint, precomputed per map).
-  reach_ = 2.0 * config_.max_range + config_.max_sensor_spacing + 2.0 * config_.range_tolerance;
+  reach_ = 2.0 * config_.max_range + config_.max_sensor_spacing + 2.0 * config_.max_gate();
   faces_of_.resize(scene_.targets().size());
   for (int f = 0; f < static_cast<int>(faces_.size()); ++f) faces_of_[faces_[f].target].push_back(f);
   neighbours_.resize(faces_.size());
@@ -171,7 +171,7 @@ Relocator::Relocator(Scene scene, const RelocationConfig& config)
 
 float Relocator::clearance(int f) const {
   std::call_once(cleared_[f], [&] {
-    const double clearance = face_clearance(scene_, faces_[f], config_.max_range + config_.range_tolerance);
+    const double clearance = face_clearance(scene_, faces_[f], config_.max_range + config_.max_gate());
     float rounded = static_cast<float>(clearance);
     if (rounded < clearance) rounded = std::nextafter(rounded, std::numeric_limits<float>::infinity());
     clearance_[f] = rounded;
@@ -219,7 +219,7 @@ struct Relocator::Search {
          std::span<const TreeOptions::Heard> heard = {})
       : relocator(r),
         config(r.config_),
-        frames(by_frame(make_echoes(observations, config.min_range, config.max_range), observations, heard)),
+        frames(by_frame(make_echoes(observations, config), observations, heard)),
         matcher(r.scene_, config),
         solutions(config.min_matches, delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
@@ -368,9 +368,9 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     const auto heard = [&](const Echo& e) { return options.heard.empty() ? Heard::Any : options.heard[e.observation]; };
     const Heard h1 = heard(e1), h2 = heard(e2);
     const auto allowed = [](Heard h, const Face& f) { return h == Heard::Any || (h == Heard::Plane) == f.is_plane(); };
-    const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + 2.0 * config_.range_tolerance;
+    const double reach = e1.range + e2.range + (e1.s - e2.s).norm() + e1.gate + e2.gate;
     // Unary constraint: a face blocked nearer than the range minus r_e cannot have made it.
-    const double r1 = e1.range - config_.range_tolerance, r2 = e2.range - config_.range_tolerance;
+    const double r1 = e1.range - e1.gate, r2 = e2.range - e2.gate;
     for (int p = p0; p < p1 && !late.load(std::memory_order_relaxed); ++p) {
       if (!allowed(h1, faces_[p])) continue;
       const Neighbours& near = neighbours(p);

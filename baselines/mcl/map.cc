@@ -39,19 +39,9 @@ std::vector<std::uint8_t> dilated(const FreeGrid& g, int reach) {
 
 }  // namespace
 
-double MclMapConfig::cone(TargetType t) const {
-  const double b = t == TargetType::Plane    ? beta_plane
-                   : t == TargetType::Corner ? beta_corner
-                   : t == TargetType::Edge   ? beta_edge
-                                             : beta_cylinder;
-  return b > 0.0 ? b : beta;
-}
-
 MclMap::MclMap(const FeatureMap& map, const MclMapConfig& config) : config_(config), scene_(make_scene(map)) {
   const MclMapConfig& c = config_;
-  for (double b : {c.beta, c.beta_plane, c.beta_corner, c.beta_edge, c.beta_cylinder})
-    if (!(b >= 0.0 && b < 2.0 * kPi)) throw ConfigError("mcl: cones (beta) must be in [0, 360) degrees");
-  if (!(c.beta > 0.0)) throw ConfigError("mcl: beta must be positive");
+  c.sensor.validate();
   if (!(c.min_range >= 0.0 && c.max_range > c.min_range && std::isfinite(c.max_range)))
     throw ConfigError("mcl: need 0 <= min_range < max_range (finite)");
   if (!(c.cell > 0.0)) throw ConfigError("mcl: the table cell must be positive");

@@ -25,17 +25,18 @@
 
 #include "geometry/pose2.h"
 #include "geometry/scene.h"
+#include "geometry/sensor_model.h"
 #include "maps/feature_map.h"
 #include "maps/free_space.h"
 
 namespace echoloc {
 
 struct MclMapConfig {
-  double beta = 50.0 * std::numbers::pi / 180.0;  // visibility cone, full width (Eq. 3.2), as the search
-  // Per target type (0: beta), for a sensor whose cones differ by target (data/simulator.h's
-  // realistic sonar: planes 30, corners 40, edges 15, cylinders 30 degrees).
-  double beta_plane = 0.0, beta_corner = 0.0, beta_edge = 0.0, beta_cylinder = 0.0;
-  double cone(TargetType t) const;
+  // The visibility cone per target type (Eq. 3.2): the search's own sensor model
+  // (geometry/sensor_model.h; by default the realistic Polaroid ring: planes 30, corners 40,
+  // edges 15, cylinders 30 degrees).
+  SensorModel sensor;
+  double cone(TargetType t) const { return sensor.cone(t); }
   double min_range = 0.0, max_range = 10.0;  // metres
   double cell = 0.1;                         // metres: table resolution in x and y
   int heading_bins = 72;                     // table resolution in sensor heading (5 deg)

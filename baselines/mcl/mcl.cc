@@ -111,11 +111,7 @@ BeamModel MclConfig::beam_model() const {
 
 MclMapConfig MclConfig::map_config() const {
   MclMapConfig m;
-  m.beta = beta;
-  m.beta_plane = beta_plane;
-  m.beta_corner = beta_corner;
-  m.beta_edge = beta_edge;
-  m.beta_cylinder = beta_cylinder;
+  m.sensor = sensor;
   m.min_range = min_range;
   m.max_range = max_range;
   m.cell = table_cell;

@@ -46,13 +46,13 @@ struct MclConfig {
   // The frame's log-likelihood is scaled by this (1: beams independent, Eq. 6.2; smaller
   // tempers the product of correlated beams, as AMCL's subsampling of beams does).
   double likelihood_exponent = 0.25;
-  // The visibility cones of the expected range (baselines/mcl/map.h), per target type (0:
-  // beta). The defaults are the shipped datasets' sonar (data/simulator.h, realistic): on the
+  // The visibility cones of the expected range (baselines/mcl/map.h), per target type: the
+  // search's sensor model (geometry/sensor_model.h). The defaults are the shipped datasets'
+  // sonar (data/simulator.h, realistic): on the
   // building1 drive (20-frame windows, 10000 particles) they localize 10 of 15 segments where
   // the search's single 50-degree cone gives 3 (the search uses its cone as a tolerance, a
   // particle filter as a prediction of which sonars hear an echo).
-  double beta = 30.0 * kDeg;
-  double beta_plane = 0.0, beta_corner = 40.0 * kDeg, beta_edge = 15.0 * kDeg, beta_cylinder = 0.0;
+  SensorModel sensor;
   // The expected-range table (baselines/mcl/map.h).
   double table_cell = 0.1;          // metres
   int table_heading_bins = 72;      // 5 deg

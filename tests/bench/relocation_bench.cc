@@ -14,6 +14,7 @@
 
 #include "bench_support.h"
 #include "data/rings.h"
+#include "data/simulator.h"
 #include "maps/environments.h"
 #include "maps/free_space.h"
 #include "relocation/relocate.h"
@@ -28,7 +29,12 @@ void relocate_scans(benchmark::State& state, const FeatureMap& map, const DrawPo
   const Scene scene = make_scene(map);
   const std::size_t before = bench::heap_bytes();
   const auto built = bench::Timings::now();
-  const Relocator relocator(scene, RelocationConfig{});
+  // The relocator is told the simulated sonar's model (one 30-degree cone, 1 cm noise: the
+  // ideal simulator's); the default per-type model on these scans is a mismatch that costs
+  // time (docs/sensor-model.md).
+  RelocationConfig config;
+  config.sensor = SimulatorConfig{}.sensor_model();
+  const Relocator relocator(scene, config);
   relocator.build_index();
   const double build_ms = bench::cpu_ms_since(built);
   const double index_mib = (double(bench::heap_bytes()) - double(before)) / bench::kMiB;

@@ -222,12 +222,15 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   const std::string path = kBad + "/" + f.file;
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
-  ASSERT_TRUE(is_map || is_result || f.file.rfind("log-", 0) == 0) << f.file;
+  const bool is_sensor = f.file.rfind("sensor-", 0) == 0;
+  ASSERT_TRUE(is_map || is_result || is_sensor || f.file.rfind("log-", 0) == 0) << f.file;
   const Outcome r =
-      run_echoloc(is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
-                                                       (scratch() / "bad result.svg").string()}
-                            : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
-                                                       is_map ? kGoodLog : path, "--frame", "0"});
+      run_echoloc(is_result   ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
+                                                         (scratch() / "bad result.svg").string()}
+                  : is_sensor ? std::vector<std::string>{"relocate", "--map", kGoodMap, "--log", kGoodLog, "--frame",
+                                                         "0", "--sensor-model", path}
+                              : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
+                                                         is_map ? kGoodLog : path, "--frame", "0"});
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
   const std::string prefix = path + ": " + (f.where == "-" ? "" : f.where + ": ");
@@ -336,7 +339,7 @@ std::vector<UsageCase> usage_cases() {
       {"DeadlineNaN", relocate_args({"--frame", "0", "--deadline-ms", "nan"}), "deadline_ms"},
       {"DeadlineInfinite", relocate_args({"--frame", "0", "--deadline-ms", "inf"}), "deadline_ms"},
       {"DeadlineNotANumber", relocate_args({"--frame", "0", "--deadline-ms", "soon"}), "soon"},
-      {"RangeToleranceZero", relocate_args({"--frame", "0", "--range-tolerance", "0"}), "range_tolerance"},
+      {"GateSigmasZero", relocate_args({"--frame", "0", "--gate-sigmas", "0"}), "gate_sigmas"},
       {"MaxRangeAbsurd", relocate_args({"--frame", "0", "--max-range", "5000"}), "max_range"},
       {"MinRangeAboveMaxRange", relocate_args({"--frame", "0", "--min-range", "20"}), "max_range"},
       {"MinMatchesOverflow", relocate_args({"--frame", "0", "--min-matches", "99999999999"}), "99999999999"},

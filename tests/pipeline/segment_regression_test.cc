@@ -35,6 +35,16 @@ bool right(const RelocationResult& r, const Pose2& truth) {
          std::abs(wrap_angle(r.solutions[0].pose.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
 }
 
+// The thesis's sonar (one 50-degree cone, r_e = 0.10 m, bearings weighed over that cone): the
+// windows below were chosen, before the per-type sensor model (docs/sensor-model.md), as
+// places where a stage was needed; with the model most of them are right without it.
+RelocationConfig thesis_sonar(RelocationConfig c) {
+  c.sensor = SensorModel::single(50.0 * std::numbers::pi / 180.0);
+  c.range_tolerance = 0.10;
+  c.bearing_sigma = c.sensor.cone(TargetType::Plane) / std::sqrt(12.0);
+  return c;
+}
+
 // The window of frames first..last of a shipped drive, relocated with `segment`.
 RelocationResult relocate_window(const testing::Dataset& d, int first, int last, const SegmentConfig& segment) {
   return SegmentRelocator(d.map, d.config, segment).relocate(observations(d.log, first, last));
@@ -73,7 +83,7 @@ TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
   // window must be right wherever the scan is, and right more often.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   const SonarLog& log = d.log;
-  const SegmentRelocator relocator(d.map, d.config);
+  const SegmentRelocator relocator(d.map, thesis_sonar(d.config));
   int scan_right = 0, window_right = 0, lost = 0;
   for (int last = 239; last < int(log.frames.size()); last += 160) {
     const Pose2 truth = *log.frames[last].truth;
@@ -105,7 +115,8 @@ TEST(SegmentRelocation, ASparseLastFramesNearBestPosesSpareTheWholeTree) {
   // returns whose best single-scan pose is a look-alike place. Its near-best poses (Delta 1)
   // hold the truth, which the window's returns pick, so the whole tree (13M pairings, 7 s)
   // never runs.
-  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  d.config = thesis_sonar(d.config);
   const Pose2 truth = *d.log.frames[119].truth;
   const RelocationResult staged = relocate_window(d, 100, 119, SegmentConfig{});
   EXPECT_TRUE(right(staged, truth));
@@ -125,7 +136,8 @@ TEST(SegmentRelocation, VerifiedPosesConvergeBeforeTheWholeTreeIsJudgedNeeded) {
   // place with its heading 2.8 deg off, so after refine_rounds re-matches it explains only the
   // later frames (half the returns), too few to skip the whole tree (36M pairings, 35 s).
   // Verified again from its refined pose it explains three quarters, and the tree never runs.
-  const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
+  d.config = thesis_sonar(d.config);
   const Pose2 truth = *d.log.frames[739].truth;
   const double returns = double(observations(d.log, 700, 739).size());
   const auto share = [&](const RelocationResult& r) {
@@ -203,7 +215,7 @@ TEST(SegmentRelocation, AWeakShareOfFewReturnsDoesNotEndTheSearch) {
   const std::string root = ECHOLOC_SOURCE_DIR;
   const FeatureMap map = read_map(root + "/maps/real/intel_real.json");
   const SonarLog log = read_log(root + "/data/real/intel-sonar.json");
-  RelocationConfig config;
+  RelocationConfig config = thesis_sonar({});
   config.min_range = log.min_range;
   config.max_range = log.max_range;
   const std::vector<Observation> obs = observations(log, 460, 469);

@@ -224,7 +224,7 @@ TEST(GenerateLocationsCount, ParallelPlanesGiveNone) {
 // nothing rules it out, with the default beta it may be dropped, but never the truth.
 TEST(GenerateLocationsCount, LineAndCircleOrTwoCirclesGiveUpToTwoPoses) {
   RelocationConfig wide;
-  wide.beta = 170 * kDeg;
+  wide.sensor = SensorModel::single(170 * kDeg);
   const RelocationConfig config;
   const Pose2 truth{1, 1, 0.2};
   for (auto [a, b] : {std::pair{Kind::Plane, Kind::Corner}, std::pair{Kind::Corner, Kind::Corner},
@@ -270,7 +270,7 @@ TEST(BinaryConstraints, AngleConstraintRejectsPlanesWhoseNormalsDisagree) {
   const Pose2 w2 = truth.compose(p.ring[6]);
   for (double gamma : {0.9, -0.9, 1.1, -1.1}) {
     const V foot = w2.translation() + 1.8 * unit(w2.theta);
-    const double g = gamma * config.beta;
+    const double g = gamma * config.sensor.cone(TargetType::Plane);
     const V d = unit(w2.theta + 0.5 * kPi + g);
     const Scene scene({p.ti, Target::plane(foot - 10.0 * d, foot + 10.0 * d, FreeSide::Left)});
     const auto faces = make_faces(scene);
@@ -320,13 +320,13 @@ TEST(BinaryConstraints, PointDistanceConstraintKeepsEveryPairingStepTwoAccepts) 
     if (i == j) continue;
     const bool cylinders = trial % 4 == 0;
     const double ri = cylinders ? radius(rng) : 0.0, rj = cylinders ? radius(rng) : 0.0;
-    const double o1 = turn(rng), o2 = o1 + within(rng) * config.beta;  // offsets from the axes
+    const double o1 = turn(rng), o2 = o1 + within(rng) * config.sensor.widest_point_cone();  // offsets from the axes
     const std::vector<Observation> obs{{ring[i], range(rng), 0, i, 0}, {ring[j], range(rng), 0, j, 0}};
     const auto e = make_echoes(obs, 0, 10);
     const EchoPair pair(e[0], e[1], config);
     // The robot at the origin, heading 0: targets in the robot frame.
     const auto place = [&](const Echo& echo, double off, double r) {
-      return V(echo.s + (echo.range + r + within(rng) * 0.99 * config.range_tolerance) * unit(echo.heading + off));
+      return V(echo.s + (echo.range + r + within(rng) * 0.99 * echo.gate) * unit(echo.heading + off));
     };
     const V p1 = place(e[0], o1, ri), p2 = place(e[1], o2, rj);
     const auto target = [](const V& p, double r) { return r > 0.0 ? Target::cylinder(p, r) : Target::corner(p); };
@@ -372,11 +372,12 @@ TEST(BinaryConstraints, PointInFrontOfWallConstraintKeepsEveryPairingStepTwoAcce
     const bool wall_first = trial % 2 == 0;  // which return heard the wall
     const Echo& point_echo = wall_first ? e[1] : e[0];
     const Echo& wall_echo = wall_first ? e[0] : e[1];
-    const double o_wall = turn(rng), o_point = o_wall + within(rng) * config.beta;
-    const auto noisy = [&](double r) { return r + within(rng) * 0.99 * config.range_tolerance; };
+    const double o_wall = turn(rng), o_point = o_wall + within(rng) * (config.sensor.half_cone(TargetType::Plane) +
+                                                                       0.5 * config.sensor.widest_point_cone());
+    const auto noisy = [&](const Echo& e) { return e.range + within(rng) * 0.99 * e.gate; };
     const V m = unit(wall_echo.heading + o_wall);  // from the sensor to the wall
-    const V foot = wall_echo.s + noisy(wall_echo.range) * m, along(-m.y(), m.x());
-    const V p = point_echo.s + (noisy(point_echo.range) + radius) * unit(point_echo.heading + o_point);
+    const V foot = wall_echo.s + noisy(wall_echo) * m, along(-m.y(), m.x());
+    const V p = point_echo.s + (noisy(point_echo) + radius) * unit(point_echo.heading + o_point);
     const Target point = radius > 0.0 ? Target::cylinder(p, radius) : Target::corner(p);
     const Target wall = Target::plane(foot - 20.0 * along, foot + 20.0 * along, FreeSide::Left);  // faces the sensor
     const Scene scene(wall_first ? std::vector<Target>{wall, point} : std::vector<Target>{point, wall});
@@ -431,7 +432,7 @@ TEST(BinaryConstraints, DistanceSlackIsTheSensorSpacingPlusTwiceRangeTolerance) 
   // Two corners; sensors 0 and 12 are 0.52 m apart. Loci: circles of radius 1 around each.
   const std::vector<Pose2> ring = ring_b21();
   const std::vector<Observation> obs{{ring[0], 1.0, 0, 0, 0}, {ring[12], 1.0, 0, 12, 0}};
-  const auto e = make_echoes(obs, 0, 10);
+  const auto e = make_echoes(obs, config);
   const double spacing = (e[0].s - e[1].s).norm();
   ASSERT_NEAR(spacing, 0.52, 1e-12);
   for (double gap : {0.0, 0.3, spacing + 0.09, spacing + 0.11, 2.0}) {

@@ -60,10 +60,11 @@ const Echo& echo_for(const std::vector<Echo>& echoes, int observation) {
 TEST(MatchRemaining, AtTheTruePoseEachEchoMatchesOnceWithinRangeTolerance) {
   const testing::TestScene ts = testing::l_room();
   const Scene scene = make_scene(ts.map);
-  const RelocationConfig config;
+  const SimulatorConfig sim;
+  RelocationConfig config;
+  config.sensor = sim.sensor_model();  // the matcher's model is the simulated sonar's
   const Matcher matcher(scene, config);
   const std::vector<Pose2> ring = ring_b21();
-  const SimulatorConfig sim;
   std::mt19937_64 rng(31);
   int matched = 0, echoes_total = 0, right_target = 0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -81,9 +82,10 @@ TEST(MatchRemaining, AtTheTruePoseEachEchoMatchesOnceWithinRangeTolerance) {
       const Echo& e = echo_for(echoes, m.observation);
       const Prediction p = target_geometry(truth.transform(e.s), scene.targets()[m.target]);
       ASSERT_TRUE(p.visible());
-      EXPECT_LE(std::abs(p.range - e.range), config.range_tolerance);  // Eq. 3.3
+      EXPECT_LE(std::abs(p.range - e.range), e.gate);  // Eq. 3.3
       EXPECT_NEAR(m.residual, e.range - p.range, 1e-9);
-      EXPECT_TRUE(in_cone(truth.theta + e.heading, p.theta_t, config.beta + 6 * kDeg));  // Eq. 3.2 over h
+      EXPECT_TRUE(in_cone(truth.theta + e.heading, p.theta_t,
+                          config.sensor.cone(scene.targets()[m.target].type) + 6 * kDeg));  // Eq. 3.2 over h
       EXPECT_FALSE(scene.occluded(truth.transform(e.s), p.point, m.target));
       right_target += m.target == truth_targets[m.observation];
     }
@@ -120,9 +122,9 @@ TEST(MatchRemaining, ClosestPredictionWins) {
     ASSERT_EQ(matches.size(), 1u);
     EXPECT_EQ(matches[0].target, far_first ? 0 : 1);  // |2.07 - 2.05| < |2.00 - 2.05|
     EXPECT_NEAR(matches[0].residual, -0.02, 1e-9);
-    // The heading interval is narrowed by the matched target's cone: offset -10 deg +- 25 deg.
+    // The heading interval is narrowed by the matched corner's cone: offset -10 deg +- 20 deg.
     EXPECT_NEAR(h.lo, -0.3, 1e-9);
-    EXPECT_NEAR(h.hi, -10 * kDeg + 0.5 * config.beta, 1e-9);
+    EXPECT_NEAR(h.hi, -10 * kDeg + config.sensor.half_cone(TargetType::Corner), 1e-9);
   }
   // Beyond r_e from both: no match, and `needed` cannot be met.
   const Scene scene({at(2.00, 0.1), at(2.3, -0.1)});
@@ -135,7 +137,8 @@ TEST(MatchRemaining, ClosestPredictionWins) {
 }
 
 TEST(MatchRemaining, CandidatesOutsideTheHeadingIntervalAreNotMatched) {
-  const RelocationConfig config;
+  RelocationConfig config;
+  config.sensor = SensorModel::single(50 * kDeg);  // the thesis's cone
   const Pose2 robot{0.0, 0.0, 0.0};
   const Pose2 mount{0.26, 0.0, 0.0};
   // A corner 40 degrees off the sensor axis at the right range.
@@ -218,7 +221,8 @@ TEST(MatchRemaining, UniqueFeaturesMatchesEachTargetAtMostOnce) {
 // Step 2 for the two generating pairings. The robot faces -y at (5, 2.26): its forward sensor
 // is 2 m above wall A (y = 0), its left sensor (facing +x) 4.74 m from wall B (x = 10).
 TEST(Matcher, FeasibleChecksRangeConeAndOcclusionOfBothPairings) {
-  const RelocationConfig config;
+  RelocationConfig config;
+  config.sensor = SensorModel::single(50 * kDeg);  // the thesis's cone: 40 deg off a wall is still heard
   const Target a = Target::plane(V(0, 0), V(10, 0), FreeSide::Left),
                b = Target::plane(V(10, 0), V(10, 10), FreeSide::Left);
   const Pose2 robot{5.0, 2.26, -0.5 * kPi};
@@ -230,7 +234,7 @@ TEST(Matcher, FeasibleChecksRangeConeAndOcclusionOfBothPairings) {
   ASSERT_EQ(e.size(), 4u);
   const Scene scene({a, b});
   const Matcher matcher(scene, config);
-  const double half = 0.5 * config.beta;
+  const double half = config.sensor.half_cone(TargetType::Plane);
   {
     HeadingInterval h;
     std::vector<Match> m;

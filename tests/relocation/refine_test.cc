@@ -213,7 +213,8 @@ TEST(RefinePose, RecoversTheTruthWhenEverySensorFacesItsTarget) {
 TEST(RefinePose, LRoomFromAPerturbedStart) {
   const testing::TestScene ts = testing::l_room();
   const Scene scene = make_scene(ts.map);
-  const RelocationConfig config;
+  RelocationConfig config;
+  config.sensor = SensorModel::single(30 * kDeg);  // exact_scan's sonar: one 30-degree cone
   std::mt19937_64 rng(99);
   for (int trial = 0; trial < 100; ++trial) {
     const Pose2 truth = testing::random_pose(ts, rng);
@@ -222,7 +223,9 @@ TEST(RefinePose, LRoomFromAPerturbedStart) {
     const Refined r = refine_pose(scene, scan.echoes, scan.matches, perturbed(truth, rng, trial), config);
     const Refined from_truth = refine_pose(scene, scan.echoes, scan.matches, truth, config);
     EXPECT_LE(position_error(r.pose, truth), 0.01) << "trial " << trial;
-    EXPECT_LE(heading_error(r.pose, truth), 5.0 * kDeg) << "trial " << trial;
+    // (6 deg: the bearings weigh 1 / (30 / sqrt(12)) deg, the scan's cone, no longer the
+    // thesis's 50: they pull harder towards the cone centres; 5.2 deg at worst.)
+    EXPECT_LE(heading_error(r.pose, truth), 6.0 * kDeg) << "trial " << trial;
     EXPECT_LE(position_error(r.pose, from_truth.pose), 0.001) << "trial " << trial;
     EXPECT_LE(heading_error(r.pose, from_truth.pose), 0.05 * kDeg) << "trial " << trial;
     EXPECT_LT(r.rms, 0.01);
@@ -234,6 +237,7 @@ TEST(RefinePose, HuberLossResistsAnOutlierMatch) {
   const testing::TestScene ts = testing::l_room();
   const Scene scene = make_scene(ts.map);
   RelocationConfig huber;
+  huber.sensor = SensorModel::single(30 * kDeg);  // exact_scan's sonar
   huber.loss = RobustLoss::Huber;
   RelocationConfig plain = huber;
   plain.loss = RobustLoss::None;

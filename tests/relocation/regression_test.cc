@@ -30,11 +30,14 @@ TEST_P(SingleScanRegression, TopOneSuccessStaysAboveItsFloor) {
   EXPECT_LT(s.median_position_error, 0.05) << f.env;
 }
 
-// Measured: museum 90.0 / 90.0 %, building1 83.3 / 85.0 %, building5 80.0 / 81.7 %,
-// infinite_corridor 80.0 / 85.0 % (top-1 / top-3).
+// Measured 2026-12-18 with the per-type sensor model and its noise gate (docs/sensor-model.md):
+// museum 100 / 100 %, building1 96.7 / 96.7 %, building5 98.3 / 98.3 %, lobby7 85.0 / 93.3 %,
+// infinite_corridor 91.7 / 93.3 % (top-1 / top-3; before, with the thesis's single 50-degree
+// cone and r_e = 0.10 m: 88.3 / 88.3, 83.3 / 85.0, 80.0 / 81.7, 73.3 / 78.3, 80.0 / 83.3).
 INSTANTIATE_TEST_SUITE_P(Datasets, SingleScanRegression,
-                         ::testing::Values(Floor{"museum", 0.85, 0.85}, Floor{"building1", 0.78, 0.80},
-                                           Floor{"building5", 0.75, 0.76}, Floor{"infinite_corridor", 0.75, 0.80}),
+                         ::testing::Values(Floor{"museum", 0.95, 0.95}, Floor{"building1", 0.91, 0.91},
+                                           Floor{"building5", 0.93, 0.93}, Floor{"lobby7", 0.80, 0.88},
+                                           Floor{"infinite_corridor", 0.86, 0.88}),
                          [](const auto& info) { return std::string(info.param.env); });
 
 }  // namespace

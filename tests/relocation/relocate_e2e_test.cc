@@ -42,11 +42,12 @@ struct Outcome {
 Outcome run(const testing::TestScene& scene, int trials, unsigned seed, Pose2 (*twin)(const Pose2&) = nullptr,
             int* twin_found = nullptr) {
   const Scene s = make_scene(scene.map);
-  RelocationConfig config;
-  const Relocator relocator(s, config);
-  const std::vector<Pose2> ring = ring_b21();
   SimulatorConfig sim;
   sim.dropout = 0.1;
+  RelocationConfig config;
+  config.sensor = sim.sensor_model();  // the relocator knows its sonar (one 30-degree cone here)
+  const Relocator relocator(s, config);
+  const std::vector<Pose2> ring = ring_b21();
   std::mt19937_64 rng(seed);
   Outcome out;
   for (int t = 0; t < trials; ++t) {
@@ -93,7 +94,9 @@ TEST(RelocateEndToEnd, RectangleReturnsTruthAndItsTwin) {
   };
   int both = 0;
   const Outcome o = run(testing::rectangle_room(w, h), 50, 13, +twin, &both);
-  EXPECT_GE(both, 48) << "truth and twin both in " << both << "/" << o.trials << " (truth in " << o.any << ")";
+  // 46 (was 48 with r_e = 0.10 m): the 3-sigma gate of this sonar (3 cm) lets the noise cost
+  // the truth or its twin a match more often, and Delta 0 then keeps only the other.
+  EXPECT_GE(both, 46) << "truth and twin both in " << both << "/" << o.trials << " (truth in " << o.any << ")";
 }
 
 // A wide robot (16 sonars on a ring of radius 1 m, up to 2 m apart): the pairing index must
@@ -103,9 +106,11 @@ TEST(RelocateEndToEnd, AWideRingNeedsAndGetsAWiderPairingIndex) {
   const testing::TestScene scene = testing::gallery();
   const Scene s = make_scene(scene.map);
   const std::vector<Pose2> ring = uniform_ring(16, 1.0);
-  RelocationConfig wide;
+  RelocationConfig narrow;
+  narrow.sensor = SimulatorConfig{}.sensor_model();
+  RelocationConfig wide = narrow;
   wide.max_sensor_spacing = 2.0;
-  const Relocator narrow_relocator(s, RelocationConfig{}), wide_relocator(s, wide);
+  const Relocator narrow_relocator(s, narrow), wide_relocator(s, wide);
   std::mt19937_64 rng(21);
   int top1 = 0, trials = 0;
   for (; trials < 20; ++trials) {
@@ -146,7 +151,9 @@ TEST(RelocateEndToEnd, TheIndexBuiltInFullOrAsNeededGivesTheSameSolutions) {
 TEST(RelocateEndToEnd, SeedsBoundTheSearchButDoNotChangeItsAnswer) {
   const testing::TestScene scene = testing::corridor();
   const Scene s = make_scene(scene.map);
-  const Relocator relocator(s, RelocationConfig{});
+  RelocationConfig config;
+  config.sensor = SimulatorConfig{}.sensor_model();  // the simulated sonar's
+  const Relocator relocator(s, config);
   const std::vector<Pose2> ring = ring_b21();
   std::mt19937_64 rng(8);
   for (int t = 0; t < 10; ++t) {
@@ -172,7 +179,12 @@ TEST(RelocateEndToEnd, SeedsBoundTheSearchButDoNotChangeItsAnswer) {
 TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
   const testing::TestScene scene = testing::corridor();
   const Scene s = make_scene(scene.map);
-  const Relocator relocator(s, RelocationConfig{});
+  // The thesis's fixed r_e: with the noise model's 3-sigma gate a trial pose matches fewer
+  // returns before refinement, and one that refinement would have raised above the best can
+  // fall below a Delta-0 search's N (the pigeonhole bound counts step-3 matches).
+  RelocationConfig config;
+  config.range_tolerance = 0.10;
+  const Relocator relocator(s, config);
   const std::vector<Pose2> ring = ring_b21();
   std::mt19937_64 rng(9);
   int wider = 0;

@@ -123,9 +123,10 @@ TEST(MclKld, BoundIsTheChiSquareQuantileOverTwoEpsilon) {
 TEST(MclMap, ExpectedRangeIsTheFirstEchoOfTheSameModel) {
   const testing::TestScene scene = testing::gallery();
   MclMapConfig c;
+  c.sensor = SensorModel::single(50 * kDeg);
   c.min_range = 0.15;
   const MclMap table(scene.map, c);
-  const SonarModel model{c.beta, c.min_range, c.max_range};
+  const SonarModel model{c.sensor.cone(TargetType::Plane), c.min_range, c.max_range};
   const V origin = table.scene().bounds().min();
   std::mt19937_64 rng(5);
   int echoes = 0, silent = 0;
@@ -154,9 +155,7 @@ TEST(MclMap, ExpectedRangeIsTheFirstEchoOfTheSameModel) {
 TEST(MclMap, PerTypeConesPickTheNearestVisibleTargetOfEachCone) {
   const testing::TestScene scene = testing::gallery();
   MclMapConfig c;
-  c.beta = 30 * kDeg;
-  c.beta_corner = 40 * kDeg;
-  c.beta_edge = 15 * kDeg;
+  c.sensor = SensorModel::polaroid();  // 30, 40, 15 and 30 degrees
   const MclMap table(scene.map, c);
   const V origin = table.scene().bounds().min();
   std::mt19937_64 rng(6);
