@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "data/rings.h"
 #include "data/simulator.h"
 #include "data/trajectory.h"
@@ -48,6 +49,34 @@ std::vector<std::vector<double>> read_points(const std::string& path, std::size_
   return out;
 }
 
+// `count` people as 0.2 m cylinders in the map's free space, clear of the driven path.
+void add_people(const FeatureMap& map, const std::vector<Eigen::Vector2d>& waypoints, int count, std::mt19937_64& rng,
+                std::vector<Target>& clutter) {
+  const auto near_path = [&](const Eigen::Vector2d& c) {
+    for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
+      if (point_segment_distance(c, waypoints[i], waypoints[i + 1]) < 0.7) return true;
+    return false;
+  };
+  for (int k = 0; k < count; ++k) {
+    Pose2 p = random_free_pose(map, rng, 0.5);
+    for (int tries = 0; tries < 100 && near_path(p.translation()); ++tries) p = random_free_pose(map, rng, 0.5);
+    if (!near_path(p.translation())) clutter.push_back(Target::cylinder(p.translation(), 0.2));
+  }
+}
+
+// A log of one scan at each pose: odometry equals the truth, so segments of frames mean nothing.
+SonarLog independent_scans(const Scene& scene, const std::vector<Pose2>& ring, const std::vector<Pose2>& poses,
+                           const SimulatorConfig& sim, std::mt19937_64& rng) {
+  const Simulator simulator(scene, sim);
+  SonarLog log;
+  log.sensors = ring;
+  log.min_range = sim.model.min_range;
+  log.max_range = sim.model.max_range;
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    log.frames.push_back({static_cast<double>(k), poses[k], simulator.scan(ring, poses[k], rng), poses[k]});
+  return log;
+}
+
 }  // namespace
 
 int simulate(const std::vector<std::string>& args, Context& ctx) {
@@ -59,14 +88,17 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   desc.add_options()("map", po::value<std::string>(), "feature map to simulate in")
       ("poses", po::value<std::string>(), "independent scans at these truth poses: a JSON array of [x, y, theta]")
       ("random", po::value(&random), "or: N independent scans at poses drawn over the map's free space")
-      ("path", po::value<std::string>(), "or: drive through these waypoints, a JSON array of [x, y] (odometry with drift)")
-      ("model", po::value(&model)->default_value(model), "sonar: ideal (first echo, 30 deg cone, 1 cm, 5 % drop-outs) or realistic (per-type cones, multi-bounce, crosstalk, noise growing with range)")
-      ("people", po::value(&people)->default_value(0), "N people (0.2 m cylinders, not in the map) standing in the free space")
-      ("odometry", po::value(&odometry)->default_value(odometry), "for --path: default (drifting) or perfect")
-      ("spacing", po::value<double>()->default_value(0.15), "for --path: metres between frames")
-      ("seed", po::value(&seed)->default_value(seed), "random seed (noise, drop-outs, poses, people, odometry)")
-      ("ring", po::value(&ring_name)->default_value(ring_name), "sensor ring: b21, pioneer or nomad")
-      ("sigma", po::value<double>(), "override: range noise at zero range, metres")
+      ("path", po::value<std::string>(),
+       "or: drive through these waypoints, a JSON array of [x, y] (odometry with drift)")
+      ("model", defaulted(&model),
+       "sonar: ideal (first echo, 30 deg cone, 1 cm, 5 % drop-outs) or realistic (per-type cones, multi-bounce, "
+       "crosstalk, noise growing with range)")
+      ("people", defaulted(&people), "N people (0.2 m cylinders, not in the map) standing in the free space")
+      ("odometry", defaulted(&odometry), "for --path: default (drifting) or perfect")
+      ("spacing", defaulted(0.15), "for --path: metres between frames")
+      ("seed", defaulted(&seed), "random seed (noise, drop-outs, poses, people, odometry)")
+      ("ring", defaulted(&ring_name), "sensor ring: b21, pioneer or nomad")
+      ("range-sigma", po::value<double>(), "override: range noise at zero range, metres")
       ("dropout", po::value<double>(), "override: probability an echo is missed")
       ("max-range", po::value<double>(), "override: metres (default 10)")
       ("out", po::value<std::string>(), "output sonar log (echoloc-log/1)");
@@ -84,12 +116,12 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   if (odometry != "default" && odometry != "perfect")
     throw UsageError("--odometry must be default or perfect, not '" + odometry + "'");
   SimulatorConfig sim = model == "realistic" ? SimulatorConfig::realistic() : SimulatorConfig::ideal();
-  if (vm.count("sigma")) sim.range_sigma = vm["sigma"].as<double>();
+  if (vm.count("range-sigma")) sim.range_sigma = vm["range-sigma"].as<double>();
   if (vm.count("dropout")) sim.dropout = vm["dropout"].as<double>();
   if (vm.count("max-range")) sim.model.max_range = vm["max-range"].as<double>();
   if (!(sim.range_sigma >= 0.0) || !(sim.dropout >= 0.0 && sim.dropout <= 1.0) ||
       !(sim.model.max_range > sim.model.min_range && sim.model.max_range <= 1000.0))
-    throw ConfigError("--sigma >= 0, 0 <= --dropout <= 1 and min range < --max-range <= 1000 are required");
+    throw ConfigError("--range-sigma >= 0, 0 <= --dropout <= 1 and min range < --max-range <= 1000 are required");
   const std::string out_path = required(vm, "out");
   const FeatureMap map = read_map(required(vm, "map"));
   const Scene scene = make_scene(map);
@@ -99,16 +131,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
   std::vector<Eigen::Vector2d> waypoints;
   if (vm.count("path"))
     for (const auto& p : read_points(vm["path"].as<std::string>(), 2, "[x, y]")) waypoints.emplace_back(p[0], p[1]);
-  for (int k = 0; k < people; ++k) {  // people stand in free space, clear of the driven path
-    Pose2 p = random_free_pose(map, rng, 0.5);
-    auto near_path = [&](const Eigen::Vector2d& c) {
-      for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
-        if (point_segment_distance(c, waypoints[i], waypoints[i + 1]) < 0.7) return true;
-      return false;
-    };
-    for (int tries = 0; tries < 100 && near_path(p.translation()); ++tries) p = random_free_pose(map, rng, 0.5);
-    if (!near_path(p.translation())) sim.clutter.push_back(Target::cylinder(p.translation(), 0.2));
-  }
+  add_people(map, waypoints, people, rng, sim.clutter);
 
   SonarLog log;
   if (!waypoints.empty()) {
@@ -123,14 +146,7 @@ int simulate(const std::vector<std::string>& args, Context& ctx) {
       for (const auto& p : read_points(vm["poses"].as<std::string>(), 3, "[x, y, theta]"))
         poses.push_back({p[0], p[1], p[2]});
     for (int k = 0; k < random; ++k) poses.push_back(random_free_pose(map, rng));
-    const Simulator simulator(scene, sim);
-    log.sensors = ring;
-    log.min_range = sim.model.min_range;
-    log.max_range = sim.model.max_range;
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      // Independent scans: odometry equals the truth, so segments of frames mean nothing here.
-      log.frames.push_back({static_cast<double>(k), poses[k], simulator.scan(ring, poses[k], rng), poses[k]});
-    }
+    log = independent_scans(scene, ring, poses, sim, rng);
   }
   write_log(log, out_path);
   return 0;
