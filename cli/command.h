@@ -39,9 +39,9 @@ int map_rasterize(const std::vector<std::string>& args, Context& ctx);  // echol
 // scan) to G's occupied cells from `initial` (relocation/grid_fit.h), rigid and with a scale, as
 // JSON {"rigid": {...}, "scaled": {...}}.
 nlohmann::json dense_fit(const std::string& grid, const std::string& carmen, int every, const Pose2& initial);
-int import_command(const std::vector<std::string>& args, Context& ctx);  // echoloc import carmen
+int import_command(const std::vector<std::string>& args, Context& ctx);     // echoloc import carmen
 int calibrate_command(const std::vector<std::string>& args, Context& ctx);  // echoloc calibrate
-int track_command(const std::vector<std::string>& args, Context& ctx);   // echoloc track
-int evaluate_track(const std::vector<std::string>& args, Context& ctx);  // echoloc evaluate --track
+int track_command(const std::vector<std::string>& args, Context& ctx);      // echoloc track
+int evaluate_track(const std::vector<std::string>& args, Context& ctx);     // echoloc evaluate --track
 
 }  // namespace echoloc

@@ -65,10 +65,13 @@ Tracked run_track(const po::variables_map& vm, const RelocationOptions& ro, cons
     first = r.first;
     last = r.last;
   }
-  const SegmentRelocator relocator(t.map, ro.config(vm, t.log), ro.segment());
+  const RelocationConfig rc = ro.config(vm, t.log);
+  const SegmentRelocator relocator(t.map, rc, ro.segment());
+  TrackConfig tc = to.config();
+  tc.beam.use(rc.sensor, vm.count("sensor-model") > 0);  // the tracker hears the relocator's sonar
   Progress progress(ctx.err, label, verbosity(vm), is_terminal(ctx.err));
   const std::clock_t c0 = std::clock();
-  t.result = track(relocator, t.log, first, last, to.config(), [&](int done, int total) {
+  t.result = track(relocator, t.log, first, last, tc, [&](int done, int total) {
     progress.step(done, total, "frame " + std::to_string(first + done - 1));
   });
   t.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;

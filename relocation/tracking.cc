@@ -96,6 +96,15 @@ Eigen::Vector3d minus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.y -
 
 double BeamModel::cone_rad(TargetType t) const { return cone[index(t)] * kDeg; }
 
+void BeamModel::use(const SensorModel& sensor, bool with_detection) {
+  for (int t = 0; t < 4; ++t) {
+    cone[t] = sensor.types[t].cone / kDeg;
+    if (with_detection) detection[t] = sensor.types[t].detection;
+  }
+  range_sigma = sensor.sigma0;
+  range_sigma_per_metre = sensor.sigma_per_metre;
+}
+
 void BeamModel::validate() const {
   for (int t = 0; t < 4; ++t) {
     const std::string name = to_string(static_cast<TargetType>(t));

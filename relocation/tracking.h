@@ -29,6 +29,7 @@
 #include "data/odometry.h"
 #include "geometry/pose2.h"
 #include "geometry/scene.h"
+#include "geometry/sensor_model.h"
 
 namespace echoloc {
 
@@ -56,6 +57,10 @@ struct BeamModel {
   double min_range = 0.0, max_range = 10.0;                 // metres, the log's
 
   double cone_rad(TargetType t) const;
+  // The cones and range noise of the relocator's sensor model (geometry/sensor_model.h: one
+  // definition), and its detection rates too when `detection` (a calibrated model: the
+  // defaults above are deliberately lower than the default model's).
+  void use(const SensorModel& sensor, bool detection);
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;
 };

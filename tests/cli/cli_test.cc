@@ -122,7 +122,7 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
   const bool is_config = f.file.rfind("config-", 0) == 0;
-  const bool is_grid = f.file.rfind("grid-", 0) == 0;  // map_server grids through map extract --grid
+  const bool is_grid = f.file.rfind("grid-", 0) == 0;      // map_server grids through map extract --grid
   const bool is_sensor = f.file.rfind("sensor-", 0) == 0;  // sensor models through relocate --sensor-model
   ASSERT_TRUE(is_map || is_result || is_config || is_grid || is_sensor || f.file.rfind("log-", 0) == 0) << f.file;
   std::vector<std::string> args =
@@ -135,9 +135,13 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
                                              path,
                                              "--out",
                                              (scratch() / "bad result.svg").string()}
-                  : std::vector<std::string>{
-                        "relocate", "--map", is_map ? path : kGoodMap, "--log", is_map || is_config ? kGoodLog : path,
-                        "--frame",  "0"};
+                  : std::vector<std::string>{"relocate",
+                                             "--map",
+                                             is_map ? path : kGoodMap,
+                                             "--log",
+                                             is_map || is_config || is_sensor ? kGoodLog : path,
+                                             "--frame",
+                                             "0"};
   if (is_config) args.insert(args.end(), {"--config", path});
   if (is_sensor) args.insert(args.end(), {"--sensor-model", path});
   const Outcome r = run_echoloc(args);

@@ -72,7 +72,8 @@ TEST(ConfigCli, DefaultsAreAFileEveryTuningCommandAcceptsAndThatChangesNothing) 
     ASSERT_TRUE(defaults.contains(section)) << d;
     EXPECT_GT(defaults[section].size(), 5u) << section;
   }
-  EXPECT_EQ(defaults["relocation"]["beta-deg"], 50.0);
+  EXPECT_EQ(defaults["relocation"]["gate-sigmas"], 3.0);
+  EXPECT_TRUE(defaults["relocation"]["beta-deg"].is_null());   // the sensor model's cones, no single default
   EXPECT_TRUE(defaults["relocation"]["max-range"].is_null());  // the log's, so no fixed default
   const std::string file = write("defaults.json", defaults);
 

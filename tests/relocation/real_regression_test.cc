@@ -32,9 +32,13 @@ Real load(const std::string& name) {
 }
 
 // The share of all returns that the map explains at the true pose (Relocator::verify): how
-// well the extracted map and the pseudo-sonar agree, whatever the search does.
+// well the extracted map and the pseudo-sonar agree, whatever the search does (with the
+// thesis's sonar, one 50-degree cone and r_e = 0.10 m, as when the floors were set: the default
+// sensor model's 3-sigma gate explains 52 % of csail's returns and 39 % of the corridor's).
 double explained_at_truth(const Real& r) {
   RelocationConfig c = r.config;
+  c.sensor = SensorModel::single(50.0 * SensorModel::kDeg);
+  c.range_tolerance = 0.10;
   c.min_matches = 2;
   const Relocator relocator(make_scene(r.map), c);
   int returns = 0, matched = 0;
