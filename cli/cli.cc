@@ -281,7 +281,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
                   {"log", log_path},
                   {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
     rc.evaluation = ec;
-    rc.render.beta = relocator.relocator().config().beta;
+    rc.render.beta = relocator.relocator().config().sensor.cone(TargetType::Plane);
     json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
   }
   print_evaluation(ctx.out, outcomes, ec, map_path, log_path, index_ms, vm["json"].as<bool>());
@@ -298,6 +298,7 @@ const std::map<std::string, std::pair<int (*)(const std::vector<std::string>&, C
       {"map", {map_command, "map tools: derive corners and edges from walls, make a shipped environment"}},
       {"evaluate", {evaluate_command, "relocate every segment of a log and score against its truth"}},
       {"simulate", {simulate, "simulate sonar scans at given or random poses in a map"}},
+      {"calibrate", {calibrate_command, "fit the sonar's model (cones, detection, noise) from a log with truth"}},
       {"import", {import_command, "import carmen: a pseudo-sonar log from a CARMEN laser log"}},
       {"render", {render, "draw a relocation as SVG: map, sonar returns, solutions, truth"}},
       {"track", {track_command, "relocate a whole log: every frame's pose and how sure it is"}},

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "cli/defaults.h"
+#include "data/sensor_file.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -30,11 +31,11 @@ po::options_description MclOptions::describe() {
       ("mcl-lambda-short", defaulted(&c_.lambda_short), "1/m: decay of the short component")
       ("mcl-likelihood-exponent", defaulted(&c_.likelihood_exponent),
        "scales each frame's log-likelihood (1: independent beams; < 1 tempers)")
-      ("mcl-beta-deg", defaulted(&beta_deg_), "degrees: visibility cone of the expected range (the search's is 50)")
-      ("mcl-beta-plane-deg", defaulted(&plane_deg_), "degrees: cone for planes (0: --mcl-beta-deg)")
-      ("mcl-beta-corner-deg", defaulted(&corner_deg_), "degrees: cone for corners (0: --mcl-beta-deg)")
-      ("mcl-beta-edge-deg", defaulted(&edge_deg_), "degrees: cone for edges (0: --mcl-beta-deg)")
-      ("mcl-beta-cylinder-deg", defaulted(&cylinder_deg_), "degrees: cone for cylinders (0: --mcl-beta-deg)")
+      ("mcl-beta-deg", defaulted(&beta_deg_), "degrees: one visibility cone of the expected range for every type (0: the sensor model's, --sensor-model)")
+      ("mcl-beta-plane-deg", defaulted(&plane_deg_), "degrees: cone for planes (0: as above)")
+      ("mcl-beta-corner-deg", defaulted(&corner_deg_), "degrees: cone for corners (0: as above)")
+      ("mcl-beta-edge-deg", defaulted(&edge_deg_), "degrees: cone for edges (0: as above)")
+      ("mcl-beta-cylinder-deg", defaulted(&cylinder_deg_), "degrees: cone for cylinders (0: as above)")
       ("mcl-cell", defaulted(&c_.table_cell), "metres: expected-range table resolution")
       ("mcl-heading-bins", defaulted(&c_.table_heading_bins), "expected-range table: sensor heading bins")
       ("mcl-robot-radius", defaulted(&c_.robot_radius), "metres: particles keep this clear of walls")
@@ -59,11 +60,12 @@ po::options_description MclOptions::describe() {
 MclConfig MclOptions::config(const po::variables_map& vm, const SonarLog& log) const {
   constexpr double deg = std::numbers::pi / 180.0;
   MclConfig c = c_;
-  c.beta = beta_deg_ * deg;
-  c.beta_plane = plane_deg_ * deg;
-  c.beta_corner = corner_deg_ * deg;
-  c.beta_edge = edge_deg_ * deg;
-  c.beta_cylinder = cylinder_deg_ * deg;
+  // The sensor model the search reads (--sensor-model), then any cone given here.
+  if (vm.count("sensor-model")) c.sensor = read_sensor_model(vm["sensor-model"].as<std::string>());
+  if (beta_deg_ > 0.0) c.sensor = SensorModel::single(beta_deg_ * deg);
+  const double cones[] = {plane_deg_, corner_deg_, edge_deg_, cylinder_deg_};
+  for (int t = 0; t < 4; ++t)
+    if (cones[t] > 0.0) c.sensor.types[t].cone = cones[t] * deg;
   c.kld_bin_theta = kld_bin_theta_deg_ * deg;
   c.cluster_theta = cluster_theta_deg_ * deg;
   c.min_range = vm.count("min-range") ? vm["min-range"].as<double>() : log.min_range;

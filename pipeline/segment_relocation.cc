@@ -48,7 +48,7 @@ void check(const SegmentConfig& segment) {
 }
 
 SegmentConfig with_sonar(SegmentConfig segment, const RelocationConfig& config) {
-  segment.local_map.beta = config.beta;
+  segment.local_map.use(config.sensor);
   segment.local_map.max_range = std::min(segment.local_map.max_range, config.max_range);
   segment.local_map.validate();
   check(segment);

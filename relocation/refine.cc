@@ -73,8 +73,9 @@ Refined refine_pose(const Scene& scene, std::span<const Echo> echoes, const std:
     const ResidualTarget t = residual_target(scene.targets()[m.target], start.transform(e->s));
     terms.emplace_back(e, t);
     // The sensor's range sigma and the odometry's offset of a carried return (config.h).
-    ranges.emplace_back(*e, t, std::hypot(config.range_sigma + config.range_sigma_per_metre * e->range, e->carried));
-    bearings.emplace_back(*e, t, config.beta, config.bearing_sigma, config.angle_sigma);
+    const TargetType type = scene.targets()[m.target].type;
+    ranges.emplace_back(*e, t, std::hypot(config.sensor.sigma(e->range), e->carried));
+    bearings.emplace_back(*e, t, config.sensor.cone(type), config.bearing_sigma_for(type), config.angle_sigma);
   }
   std::unique_ptr<ceres::LossFunction> loss;
   if (config.loss == RobustLoss::Huber) loss = std::make_unique<ceres::HuberLoss>(config.loss_scale);

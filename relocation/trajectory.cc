@@ -93,8 +93,7 @@ TrajectoryFit refine_trajectory(const Scene& scene, std::span<const Observation>
   }
   // The first matching gates each return by the odometry it carried, kFirstGateSigmas of it:
   // the keyframes are then solved for, and the returns of each re-matched at its pose.
-  std::vector<Echo> all = make_echoes(observations, config.min_range, config.max_range, &config.odometry,
-                                      config.range_tolerance, kFirstGateSigmas);
+  std::vector<Echo> all = make_echoes(observations, config, kFirstGateSigmas);
   std::vector<Keyframe> keyframes;
   std::map<long long, int> slot;
   for (auto& [key, k] : by_key) {
@@ -143,8 +142,9 @@ TrajectoryFit refine_trajectory(const Scene& scene, std::span<const Observation>
       for (const Match& m : keyframes[j].matches) {
         const Echo& e = *by_observation[m.observation];
         const ResidualTarget t = residual_target(scene.targets()[m.target], at.transform(e.s));
-        ranges.emplace_back(e, t, config.range_sigma + config.range_sigma_per_metre * e.range);
-        bearings.emplace_back(e, t, config.beta, config.bearing_sigma, config.angle_sigma);
+        const TargetType type = scene.targets()[m.target].type;
+        ranges.emplace_back(e, t, config.sensor.sigma(e.range));
+        bearings.emplace_back(e, t, config.sensor.cone(type), config.bearing_sigma_for(type), config.angle_sigma);
       }
       if (!ranges.empty()) {
         problem.AddResidualBlock(new StackedCost<RangeCost, 1>(std::move(ranges), loss.get()), nullptr, x[j].data());
@@ -181,7 +181,7 @@ TrajectoryFit refine_trajectory(const Scene& scene, std::span<const Observation>
       for (Echo& e : k.echoes)
         if (e.carried > 0.0) {
           e.carried = std::min(e.carried, settled);
-          e.gate = std::hypot(config.range_tolerance, e.carried);
+          e.gate = std::hypot(config.gate(e.range), e.carried);
         }
     match();
     std::vector<Match> rematched = assignment();

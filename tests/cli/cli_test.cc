@@ -122,8 +122,9 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
   const bool is_config = f.file.rfind("config-", 0) == 0;
-  const bool is_grid = f.file.rfind("grid-", 0) == 0;  // map_server grids through map extract --grid
-  ASSERT_TRUE(is_map || is_result || is_config || is_grid || f.file.rfind("log-", 0) == 0) << f.file;
+  const bool is_grid = f.file.rfind("grid-", 0) == 0;      // map_server grids through map extract --grid
+  const bool is_sensor = f.file.rfind("sensor-", 0) == 0;  // sensor models through relocate --sensor-model
+  ASSERT_TRUE(is_map || is_result || is_config || is_grid || is_sensor || f.file.rfind("log-", 0) == 0) << f.file;
   std::vector<std::string> args =
       is_grid
           ? std::vector<std::string>{"map", "extract", "--grid", path, "--out", (scratch() / "bad grid.json").string()}
@@ -134,10 +135,15 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
                                              path,
                                              "--out",
                                              (scratch() / "bad result.svg").string()}
-                  : std::vector<std::string>{
-                        "relocate", "--map", is_map ? path : kGoodMap, "--log", is_map || is_config ? kGoodLog : path,
-                        "--frame",  "0"};
+                  : std::vector<std::string>{"relocate",
+                                             "--map",
+                                             is_map ? path : kGoodMap,
+                                             "--log",
+                                             is_map || is_config || is_sensor ? kGoodLog : path,
+                                             "--frame",
+                                             "0"};
   if (is_config) args.insert(args.end(), {"--config", path});
+  if (is_sensor) args.insert(args.end(), {"--sensor-model", path});
   const Outcome r = run_echoloc(args);
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
@@ -240,7 +246,7 @@ std::vector<UsageCase> usage_cases() {
       {"DeadlineNaN", relocate_args({"--frame", "0", "--deadline-ms", "nan"}), "deadline_ms"},
       {"DeadlineInfinite", relocate_args({"--frame", "0", "--deadline-ms", "inf"}), "deadline_ms"},
       {"DeadlineNotANumber", relocate_args({"--frame", "0", "--deadline-ms", "soon"}), "soon"},
-      {"RangeToleranceZero", relocate_args({"--frame", "0", "--range-tolerance", "0"}), "range_tolerance"},
+      {"GateSigmasZero", relocate_args({"--frame", "0", "--gate-sigmas", "0"}), "gate_sigmas"},
       {"MaxRangeAbsurd", relocate_args({"--frame", "0", "--max-range", "5000"}), "max_range"},
       {"MinRangeAboveMaxRange", relocate_args({"--frame", "0", "--min-range", "20"}), "max_range"},
       {"MinMatchesOverflow", relocate_args({"--frame", "0", "--min-matches", "99999999999"}), "99999999999"},

@@ -40,6 +40,16 @@ bool right(const RelocationResult& r, const Pose2& truth) {
          std::abs(wrap_angle(r.solutions[0].pose.theta - truth.theta)) <= 5.0 * std::numbers::pi / 180.0;
 }
 
+// The thesis's sonar (one 50-degree cone, r_e = 0.10 m, bearings weighed over that cone): the
+// windows below were chosen, before the per-type sensor model (docs/sensor-model.md), as
+// places where a stage was needed; with the model most of them are right without it.
+RelocationConfig thesis_sonar(RelocationConfig c) {
+  c.sensor = SensorModel::single(50.0 * std::numbers::pi / 180.0);
+  c.range_tolerance = 0.10;
+  c.bearing_sigma = c.sensor.cone(TargetType::Plane) / std::sqrt(12.0);
+  return c;
+}
+
 // The window of frames first..last of a shipped drive, relocated with `segment`.
 RelocationResult relocate_window(const testing::Dataset& d, int first, int last, const SegmentConfig& segment) {
   return SegmentRelocator(d.map, d.config, segment).relocate(observations(d.log, first, last));
@@ -76,7 +86,7 @@ TEST(SegmentRelocation, AWindowBeatsTheSingleScanWhereTheScanIsAmbiguous) {
   // window must be right wherever the scan is, and right more often.
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   const SonarLog& log = d.log;
-  const SegmentRelocator relocator(d.map, d.config);
+  const SegmentRelocator relocator(d.map, thesis_sonar(d.config));
   int scan_right = 0, window_right = 0, lost = 0;
   for (int last = 239; last < int(log.frames.size()); last += 160) {
     const Pose2 truth = *log.frames[last].truth;
