@@ -38,8 +38,11 @@ TEST(Verify, APoseNearTheTruthOfAWindowComesBackToIt) {
       const Solution& s = r.solutions.front();
       EXPECT_LT(std::hypot(s.pose.x - truth.x, s.pose.y - truth.y), 0.05) << "window ending at " << last;
       EXPECT_LT(std::abs(wrap_angle(s.pose.theta - truth.theta)), 2.0 * kDeg) << "window ending at " << last;
-      // The truth explains 77-88 % of a window's returns on the simulated drives.
-      EXPECT_GT(s.matches, 0.6 * double(obs.size()))
+      // The truth explains 77-88 % of a window's returns on the simulated drives with the
+      // thesis's 50 deg cone, and 60-75 % with the per-type cones of the sensor model (the older
+      // frames' odometry heading drift takes returns out of the narrower cones: 405 of 677 in the
+      // window ending at 299).
+      EXPECT_GT(s.matches, 0.55 * double(obs.size()))
           << "window ending at " << last << ": " << s.matches << " of " << obs.size();
       ++windows;
     }
