@@ -23,6 +23,17 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(pugixml REQUIRED)  # SVG and HTML as a DOM (pipeline/render, pipeline/report)
+# Optional: batch and evaluate spread their segments over an MPI job (cli/distribute.h,
+# docs/mpi.md). Without it everything builds and runs in one process as before.
+option(ECHOLOC_WITH_MPI "Use MPI (Open MPI) when it is found" ON)
+set(ECHOLOC_MPIEXEC "")
+if(ECHOLOC_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(ECHOLOC_MPIEXEC "${MPIEXEC_EXECUTABLE}")  # for the tests (tests/cli/mpi_test.cc)
+  endif()
+endif()
 
 # Warnings on our own targets only (never on the imported ones).
 function(echoloc_warnings target)

@@ -12,8 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/distribute.h"
 #include "cli/mcl_options.h"
 #include "cli/options.h"
+#include "cli/outcome_codec.h"
 #include "cli/progress.h"
 #include "evaluation/evaluate.h"
 #include "geometry/errors.h"
@@ -58,57 +60,6 @@ int relocate(const std::vector<std::string>& args, Context& ctx) {
   const RelocationResult result = relocator.relocate(obs);
   ctx.out << result_json(range.first, range.last, result, ms_since(started), map, obs).dump() << "\n";
   if (!ctx.out.flush()) throw InputError("-: write failed");
-  return 0;
-}
-
-int batch(const std::vector<std::string>& args, Context& ctx) {
-  RelocationOptions ro;
-  po::options_description desc("echoloc batch");
-  // clang-format off
-  desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
-      ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
-      ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
-      ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
-      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout");
-  // clang-format on
-  desc.add(progress_options());
-  desc.add(ro.describe());
-  po::variables_map vm;
-  if (!parse("echoloc batch --map M --log L [--window W] [--stride S] [--out F] [options]", desc, args, vm, ctx))
-    return 0;
-  const int window = vm["window"].as<int>(), stride = vm["stride"].as<int>();
-  if (window < 1) throw UsageError("--window must be at least 1");
-  if (stride < 1) throw UsageError("--stride must be at least 1");
-  const FeatureMap map = read_map(required(vm, "map"));
-  const SonarLog log = read_log(required(vm, "log"));
-  const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
-  const int frames = static_cast<int>(log.frames.size());
-  if (window > frames)
-    throw UsageError("--window " + std::to_string(window) + " exceeds the log's " + std::to_string(frames) + " frames");
-  const std::string out_path = vm["out"].as<std::string>();
-  std::ofstream file;
-  if (out_path != "-") {
-    file.open(out_path);
-    if (!file) throw InputError(out_path + ": cannot open for writing");
-  }
-  std::ostream& out = out_path == "-" ? ctx.out : file;
-  Progress progress(ctx.err, "batch", verbosity(vm), is_terminal(ctx.err));
-  const int segments = (frames - window) / stride + 1;
-  for (int last = window - 1, done = 0; last < frames; last = last < frames - stride ? last + stride : frames) {
-    const int first = last - window + 1;
-    const std::vector<Observation> obs = observations(log, first, last);
-    const auto started = Clock::now();
-    const RelocationResult result = relocator.relocate(obs);
-    const double ms = ms_since(started);
-    out << result_json(first, last, result, ms, map, obs).dump() << "\n";
-    progress.step(++done, segments,
-                  "frames " + std::to_string(first) + ".." + std::to_string(last) + ": " +
-                      std::to_string(result.solutions.size()) + " solutions, " + std::to_string(std::lround(ms)) +
-                      " ms");
-  }
-  progress.finish();
-  out.flush();
-  if (!out) throw InputError(out_path + ": write failed");
   return 0;
 }
 
@@ -206,6 +157,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0))
     throw UsageError("--success-xy and --success-theta-deg must be positive");
   ec.success_theta = success_theta_deg * std::numbers::pi / 180.0;
+  if (method != "search" && !output_rank()) return 0;  // the baseline runs in one process (rank 0)
   const std::string map_path = required(vm, "map"), log_path = required(vm, "log");
   const FeatureMap map = read_map(map_path);
   const SonarLog log = read_log(log_path);
@@ -222,11 +174,21 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
                       std::to_string(o.solutions) + " solutions, correct rank " + std::to_string(o.correct_rank) +
                       ", " + std::to_string(std::lround(o.elapsed_ms)) + " ms");
   };
+  // Segment by segment, spread over the ranks of an MPI job if there is one (cli/distribute.h).
+  const std::vector<SegmentSpan> spans = segment_spans(static_cast<int>(log.frames.size()), ec.window, ec.stride);
+  const SegmentMethod search = search_method(relocator, log);
   try {
-    outcomes = evaluate(search_method(relocator, log), log, ec, report);
+    distribute(
+        static_cast<int>(spans.size()),
+        [&](int i) { return encode_outcome(evaluate_segment(search, log, ec, spans[i])); },
+        [&](int, std::string&& bytes) {
+          outcomes.push_back(decode_outcome(bytes));
+          report(outcomes.back(), static_cast<int>(outcomes.size()), static_cast<int>(spans.size()));
+        });
   } catch (const InputError& e) {
     throw InputError(log_path + ": " + e.what());
   }
+  if (!output_rank()) return 0;
   progress.finish();
   if (vm.count("html")) {
     ReportConfig rc;

@@ -28,6 +28,7 @@ bool parse(const std::string& usage, boost::program_options::options_description
 // The value of a required string option; UsageError naming it when missing.
 std::string required(const boost::program_options::variables_map& vm, const char* name);
 
+int batch(const std::vector<std::string>& args, Context& ctx);  // cli/batch_command.cc
 int simulate(const std::vector<std::string>& args, Context& ctx);
 int local_map(const std::vector<std::string>& args, Context& ctx);
 int render(const std::vector<std::string>& args, Context& ctx);

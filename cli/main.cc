@@ -1,5 +1,5 @@
 #include <iostream>
 
-#include "cli/cli.h"
+#include "cli/distribute.h"
 
-int main(int argc, char** argv) { return echoloc::run_cli(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) { return echoloc::run_job(argc, argv, std::cout, std::cerr); }

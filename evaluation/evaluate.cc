@@ -35,40 +35,45 @@ double prepare_search(const SegmentRelocator& relocator) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+SegmentOutcome evaluate_segment(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
+                                const SegmentSpan& span) {
+  const int last = span.last;
+  if (last < 0 || last >= static_cast<int>(log.frames.size()))
+    throw ConfigError("frame " + std::to_string(last) + " is outside the log");
+  const std::optional<Pose2>& truth = log.frames[last].truth;
+  if (!truth) throw InputError("frame " + std::to_string(last) + " has no truth to evaluate against");
+  SegmentOutcome o;
+  o.first = span.first;
+  o.last = last;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  o.result = method(o.first, last);
+  const RelocationResult& r = o.result;
+  o.cpu_ms = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
+  o.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  o.complete = r.complete;
+  o.solutions = static_cast<int>(r.solutions.size());
+  o.position_error = o.heading_error = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < o.solutions; ++k) {
+    const Pose2& p = r.solutions[k].pose;
+    const double dxy = std::hypot(p.x - truth->x, p.y - truth->y), dth = std::abs(wrap_angle(p.theta - truth->theta));
+    if (k == 0) {
+      o.position_error = dxy;
+      o.heading_error = dth;
+    }
+    if (o.correct_rank == 0 && dxy <= config.success_xy && dth <= config.success_theta) o.correct_rank = k + 1;
+  }
+  return o;
+}
+
 std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                      const SegmentObserver& observer) {
-  if (config.window < 1 || config.stride < 1) throw ConfigError("window and stride must be at least 1");
-  const int frames = static_cast<int>(log.frames.size());
-  if (config.window > frames)
-    throw ConfigError("window " + std::to_string(config.window) + " exceeds the log's " + std::to_string(frames) +
-                      " frames");
+  const std::vector<SegmentSpan> spans = segment_spans(static_cast<int>(log.frames.size()), config.window, config.stride);
   std::vector<SegmentOutcome> out;
-  for (int last = config.window - 1; last < frames; last += config.stride) {
-    const std::optional<Pose2>& truth = log.frames[last].truth;
-    if (!truth) throw InputError("frame " + std::to_string(last) + " has no truth to evaluate against");
-    SegmentOutcome o;
-    o.first = last - config.window + 1;
-    o.last = last;
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::clock_t c0 = std::clock();
-    o.result = method(o.first, last);
-    const RelocationResult& r = o.result;
-    o.cpu_ms = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC;
-    o.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    o.complete = r.complete;
-    o.solutions = static_cast<int>(r.solutions.size());
-    o.position_error = o.heading_error = std::numeric_limits<double>::quiet_NaN();
-    for (int k = 0; k < o.solutions; ++k) {
-      const Pose2& p = r.solutions[k].pose;
-      const double dxy = std::hypot(p.x - truth->x, p.y - truth->y), dth = std::abs(wrap_angle(p.theta - truth->theta));
-      if (k == 0) {
-        o.position_error = dxy;
-        o.heading_error = dth;
-      }
-      if (o.correct_rank == 0 && dxy <= config.success_xy && dth <= config.success_theta) o.correct_rank = k + 1;
-    }
-    out.push_back(o);
-    if (observer) observer(out.back(), static_cast<int>(out.size()), (frames - config.window) / config.stride + 1);
+  out.reserve(spans.size());
+  for (const SegmentSpan& span : spans) {
+    out.push_back(evaluate_segment(method, log, config, span));
+    if (observer) observer(out.back(), static_cast<int>(out.size()), static_cast<int>(spans.size()));
   }
   return out;
 }

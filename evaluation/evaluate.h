@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "data/sonar_log.h"
+#include "pipeline/batch.h"
 #include "pipeline/segment_relocation.h"
 #include "relocation/relocate.h"
 
@@ -58,7 +59,13 @@ double prepare_search(const SegmentRelocator& relocator);
 // Called after each segment: its outcome, segments done so far and in all (progress reports).
 using SegmentObserver = std::function<void(const SegmentOutcome& outcome, int done, int total)>;
 
-// Throws InputError if a frame used lacks truth, ConfigError for a bad window or stride.
+// One segment (frames span.first..span.last, pipeline/batch.h) relocated by `method` and
+// scored against the truth at its last frame. Throws InputError if that frame lacks truth.
+SegmentOutcome evaluate_segment(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
+                                const SegmentSpan& span);
+
+// evaluate_segment over every segment_spans(frames, window, stride), in order. Throws
+// InputError if a frame used lacks truth, ConfigError for a bad window or stride.
 std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                      const SegmentObserver& observer = {});
 EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes);

@@ -22,7 +22,8 @@ foreach(folder geometry maps data relocation local_mapping pipeline baselines/mc
   add_executable(${suite}_tests ${test_sources})
   target_link_libraries(${suite}_tests PRIVATE echoloc_test_support GTest::gtest_main GTest::gmock
                         Ceres::ceres PNG::PNG)
-  target_compile_definitions(${suite}_tests PRIVATE ECHOLOC_BINARY="$<TARGET_FILE:echoloc>")
+  target_compile_definitions(${suite}_tests PRIVATE ECHOLOC_BINARY="$<TARGET_FILE:echoloc>"
+                             ECHOLOC_MPIEXEC="${ECHOLOC_MPIEXEC}")  # "" without MPI
   echoloc_warnings(${suite}_tests)
   add_dependencies(${suite}_tests echoloc)
   gtest_discover_tests(${suite}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${suite})
