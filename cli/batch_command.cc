@@ -9,10 +9,10 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <boost/program_options.hpp>
-#include <unistd.h>
 
 #include "cli/command.h"
 #include "cli/distribute.h"
@@ -92,8 +92,8 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   desc.add(progress_options());
   desc.add(ro.describe());
   po::variables_map vm;
-  if (!parse("echoloc batch (--map M --log L [--window W] [--stride S] | --manifest M.json) [--out F] [options]",
-             desc, args, vm, ctx))
+  if (!parse("echoloc batch (--map M --log L [--window W] [--stride S] | --manifest M.json) [--out F] [options]", desc,
+             args, vm, ctx))
     return 0;
   const int window = vm["window"].as<int>(), stride = vm["stride"].as<int>();
   const std::string out_path = vm["out"].as<std::string>();

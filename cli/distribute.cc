@@ -23,9 +23,9 @@ namespace echoloc {
 namespace {
 
 struct Job {
-  bool active = false;   // MPI_Init was called (a launcher started this process)
+  bool active = false;  // MPI_Init was called (a launcher started this process)
   int rank = 0, size = 1;
-  bool agreed = false;   // the ranks have met in agree() (distribute, or the end of run_job)
+  bool agreed = false;  // the ranks have met in agree() (distribute, or the end of run_job)
 };
 
 Job& job() {

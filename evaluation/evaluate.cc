@@ -68,7 +68,8 @@ SegmentOutcome evaluate_segment(const SegmentMethod& method, const SonarLog& log
 
 std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                      const SegmentObserver& observer) {
-  const std::vector<SegmentSpan> spans = segment_spans(static_cast<int>(log.frames.size()), config.window, config.stride);
+  const std::vector<SegmentSpan> spans =
+      segment_spans(static_cast<int>(log.frames.size()), config.window, config.stride);
   std::vector<SegmentOutcome> out;
   out.reserve(spans.size());
   for (const SegmentSpan& span : spans) {

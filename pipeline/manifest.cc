@@ -72,7 +72,8 @@ Manifest parse_manifest(std::string_view text, const std::string& source, const 
     if (!j.is_object()) json_support::fail(source, where, "expected an object, got " + describe(j));
     for (const auto& [key, value] : j.items())
       if (key != "name" && key != "map" && key != "log" && key != "window" && key != "stride")
-        json_support::fail(source, where, "unknown key " + key_name(key) + " (expected name, map, log, window, stride)");
+        json_support::fail(source, where,
+                           "unknown key " + key_name(key) + " (expected name, map, log, window, stride)");
     ManifestJob job;
     const auto name = j.find("name");
     if (name == j.end()) json_support::fail(source, where, "\"name\" is missing");

@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake libcgal-dev libeigen3-dev libceres-dev libboost-program-options-dev
           nlohmann-json3-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev python3
           libpugixml-dev chromium libpng-dev
+          libopenmpi-dev openmpi-bin  # optional: batch/evaluate over an MPI job (docs/mpi.md)
           clang libclang-rt-14-dev)  # clang: libFuzzer and sanitizers (scripts/fuzz.sh, sanitize.sh)
 missing=()
 for p in "${packages[@]}"; do

@@ -222,12 +222,15 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   const std::string path = kBad + "/" + f.file;
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
-  ASSERT_TRUE(is_map || is_result || f.file.rfind("log-", 0) == 0) << f.file;
+  const bool is_manifest = f.file.rfind("manifest-", 0) == 0;  // batch --manifest
+  ASSERT_TRUE(is_map || is_result || is_manifest || f.file.rfind("log-", 0) == 0) << f.file;
   const Outcome r =
-      run_echoloc(is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
-                                                       (scratch() / "bad result.svg").string()}
-                            : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
-                                                       is_map ? kGoodLog : path, "--frame", "0"});
+      run_echoloc(is_manifest ? std::vector<std::string>{"batch", "--manifest", path, "--out",
+                                                         (scratch() / "bad manifest out").string()}
+                  : is_result ? std::vector<std::string>{"render", "--map", kGoodMap, "--result", path, "--out",
+                                                         (scratch() / "bad result.svg").string()}
+                              : std::vector<std::string>{"relocate", "--map", is_map ? path : kGoodMap, "--log",
+                                                         is_map ? kGoodLog : path, "--frame", "0"});
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
   const std::string prefix = path + ": " + (f.where == "-" ? "" : f.where + ": ");

@@ -8,11 +8,11 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "support/subprocess.h"
 
@@ -29,9 +29,8 @@ constexpr auto kTimeout = std::chrono::seconds(120);
 
 // Every shipped drive, 10-frame windows, strides that keep the whole manifest near a second of
 // CPU (and off the few segments of the corridor and the lobby that take seconds).
-const std::vector<std::pair<std::string, int>> kDrives = {{"box", 8},           {"building1", 30},
-                                                          {"building5", 30},    {"infinite_corridor", 110},
-                                                          {"lobby7", 45},       {"museum", 12}};
+const std::vector<std::pair<std::string, int>> kDrives = {
+    {"box", 8}, {"building1", 30}, {"building5", 30}, {"infinite_corridor", 110}, {"lobby7", 45}, {"museum", 12}};
 
 class Mpi : public ::testing::Test {
  protected:
@@ -51,8 +50,8 @@ class Mpi : public ::testing::Test {
   }
 
   ProcessOutcome mpirun(int ranks, const std::vector<std::string>& args) const {
-    std::vector<std::string> all = {"--oversubscribe", "--mca", "btl", "self,vader", "-n", std::to_string(ranks),
-                                    kBinary};
+    std::vector<std::string> all = {"--oversubscribe",     "--mca", "btl", "self,vader", "-n",
+                                    std::to_string(ranks), kBinary};
     all.insert(all.end(), args.begin(), args.end());
     return run_process(kMpiexec, all, kTimeout);
   }
@@ -115,10 +114,10 @@ TEST_F(Mpi, ManifestOfEveryDriveIsTheSingleProcessFileFor1To4Ranks) {
 }
 
 TEST_F(Mpi, BatchToStdoutAndEvaluateMatchOneProcess) {
-  const std::vector<std::string> drive = {"--map",    kRoot + "/maps/environments/building1.json",
-                                          "--log",    kRoot + "/data/datasets/building1-drive.json",
-                                          "--window", "10",
-                                          "--stride", "25",
+  const std::vector<std::string> drive = {"--map",     kRoot + "/maps/environments/building1.json",
+                                          "--log",     kRoot + "/data/datasets/building1-drive.json",
+                                          "--window",  "10",
+                                          "--stride",  "25",
                                           "--threads", "1"};
   auto with = [&](std::vector<std::string> head) {
     head.insert(head.end(), drive.begin(), drive.end());
@@ -151,8 +150,9 @@ TEST_F(Mpi, AFailingSegmentFailsTheJobWithItsMessageAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ + "/report.html"));
   // batch on a log that one rank cannot read (an MPMD job: rank 1 is given another path).
   const std::vector<std::string> rest = {"--window", "10", "--stride", "25", "--out", dir_ + "/b.jsonl"};
-  std::vector<std::string> args = {"--oversubscribe", "--mca", "btl", "self,vader", "-n", "1", kBinary, "batch",
-                                   "--map", map, "--log", kRoot + "/data/datasets/building1-drive.json"};
+  std::vector<std::string> args = {
+      "--oversubscribe", "--mca", "btl",   "self,vader", "-n",    "1",
+      kBinary,           "batch", "--map", map,          "--log", kRoot + "/data/datasets/building1-drive.json"};
   args.insert(args.end(), rest.begin(), rest.end());
   for (const std::string& a : {std::string(":"), std::string("-n"), std::string("1"), kBinary, std::string("batch"),
                                std::string("--map"), map, std::string("--log"), dir_ + "/missing.json"})
