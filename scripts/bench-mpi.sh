@@ -68,5 +68,10 @@ echo
 echo "Simulated, this job's segments (1-process CPU costs):"
 python3 scripts/mpi_schedule.py "$tmp/costs.txt" --ranks 1,2,4,8,16
 echo
-echo "Simulated, a 100x larger job (1600 segments: a finer stride, or a manifest of drives):"
-python3 scripts/mpi_schedule.py "$tmp/costs.txt" --ranks 1,2,8,16,32,64 --repeat 100
+echo "Simulated, a 100x larger job in log order (each segment's cost 100 times in place: a finer stride):"
+python3 scripts/mpi_schedule.py "$tmp/costs.txt" --ranks 1,2,8,16,32,64 --repeat 100 --order log
+echo
+echo "Simulated, the same 1600 segments shuffled (a manifest of many drives):"
+python3 scripts/mpi_schedule.py "$tmp/costs.txt" --ranks 1,2,8,16,32,64 --repeat 100 --order shuffled
+cp "$tmp/costs.txt" "$build/mpi-costs.txt"
+echo "(per-segment CPU costs kept in $build/mpi-costs.txt)"

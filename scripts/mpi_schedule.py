@@ -9,8 +9,9 @@ file ("per_segment"[].cpu_ms), prints a Markdown table. No third-party modules.
 
   python3 scripts/mpi_schedule.py costs.txt [--ranks 1,2,8,16,32,64] [--repeat N] [--seed S]
 
---repeat N makes a larger job: N x the measured segments, in a seeded random order (a drive
-at a finer stride, whose segments cost what the measured ones do).
+--repeat N makes a larger job of N x the measured segments: --order log repeats each in place
+(a drive at an N times finer stride, neighbouring segments costing alike: the case that hurts
+fixed blocks), --order shuffled in a seeded random order (a manifest of many drives).
 """
 import argparse
 import heapq
@@ -41,6 +42,7 @@ def main():
     ap.add_argument("costs")
     ap.add_argument("--ranks", default="1,2,8,16,32,64")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--order", choices=("log", "shuffled"), default="log")
     ap.add_argument("--seed", type=int, default=30)
     ap.add_argument("--overhead-ms", type=float, default=1.0)
     a = ap.parse_args()
@@ -49,7 +51,9 @@ def main():
         costs = [s["cpu_ms"] for s in json.loads(text)["per_segment"]]
     except (ValueError, KeyError, TypeError):
         costs = [float(x) for x in text.split()]
-    if a.repeat > 1:
+    if a.repeat > 1 and a.order == "log":
+        costs = [c for c in costs for _ in range(a.repeat)]
+    elif a.repeat > 1:
         costs = costs * a.repeat
         random.Random(a.seed).shuffle(costs)
     total = sum(costs)
