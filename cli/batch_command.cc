@@ -34,6 +34,8 @@ class WholeFile {
  public:
   explicit WholeFile(std::string path)
       : path_(std::move(path)), temp_(path_ + ".partial-" + std::to_string(::getpid())) {
+    std::error_code ec;
+    if (fs::is_directory(path_, ec)) throw InputError(path_ + ": cannot open for writing: is a directory");
     out_.open(temp_, std::ios::binary);
     if (!out_) throw InputError(path_ + ": cannot open for writing");
   }

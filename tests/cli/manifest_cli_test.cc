@@ -98,6 +98,14 @@ TEST_F(ManifestCli, OptionsThatDoNotGoWithAManifestAreUsageErrors) {
   }
 }
 
+TEST_F(ManifestCli, BatchIntoAFolderFailsBeforeAnyWork) {
+  const auto r =
+      echoloc({"batch", "--map", kData + "/good-map.json", "--log", kData + "/good-log.json", "--out", dir_});
+  EXPECT_EQ(r.code, 1) << r;
+  EXPECT_EQ(r.err, "echoloc: " + dir_ + ": cannot open for writing: is a directory\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 0) << "no partial file";
+}
+
 TEST(OutcomeCodec, RoundTripsSeededOutcomesBitForBit) {
   std::mt19937 rng(30);
   std::uniform_real_distribution<double> u(-1e3, 1e3);
