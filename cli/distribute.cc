@@ -33,6 +33,25 @@ Job& job() {
   return j;
 }
 
+void run_here(int n, const TaskWork& work, const TaskSink& sink) {
+  for (int i = 0; i < n; ++i) sink(i, work(i));
+}
+
+}  // namespace
+
+bool output_rank() { return job().rank == 0; }
+int job_size() { return job().size; }
+
+#ifndef ECHOLOC_HAVE_MPI
+
+void distribute(int n, const TaskWork& work, const TaskSink& sink) { run_here(n, work, sink); }
+
+int run_job(int argc, char** argv, std::ostream& out, std::ostream& err) { return run_cli(argc, argv, out, err); }
+
+#else
+
+namespace {
+
 // A task's failure as it travels between ranks: its type ('I' InputError, 'C' ConfigError, 'E'
 // any other) and message.
 struct Failure {
@@ -63,25 +82,6 @@ Failure current_failure(int index) {
   if (f.kind == 'C') throw ConfigError(f.message);
   throw Error(f.message);
 }
-
-void run_here(int n, const TaskWork& work, const TaskSink& sink) {
-  for (int i = 0; i < n; ++i) sink(i, work(i));
-}
-
-}  // namespace
-
-bool output_rank() { return job().rank == 0; }
-int job_size() { return job().size; }
-
-#ifndef ECHOLOC_HAVE_MPI
-
-void distribute(int n, const TaskWork& work, const TaskSink& sink) { run_here(n, work, sink); }
-
-int run_job(int argc, char** argv, std::ostream& out, std::ostream& err) { return run_cli(argc, argv, out, err); }
-
-#else
-
-namespace {
 
 constexpr int kToLeader = 1, kToWorker = 2;  // message tags
 enum Kind : char { kReady = 'R', kResult = 'D', kFailed = 'F' };

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <unistd.h>
 
@@ -14,6 +13,7 @@
 
 #include "cli/outcome_codec.h"
 #include "geometry/errors.h"
+#include "support/masked.h"
 #include "support/subprocess.h"
 
 namespace echoloc {
@@ -32,7 +32,7 @@ std::string masked(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
-  return std::regex_replace(s.str(), std::regex("\"elapsed_ms\":[-+0-9.eE]+"), "");
+  return testing::without_elapsed(s.str());
 }
 
 class ManifestCli : public ::testing::Test {

@@ -5,7 +5,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -14,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/masked.h"
 #include "support/subprocess.h"
 
 namespace {
@@ -81,10 +81,7 @@ std::string read(const std::string& path) {
 }
 
 // The file with its wall-clock times masked: the one field that differs run to run.
-std::string masked(const std::string& path) {
-  static const std::regex elapsed("\"elapsed_ms\":[-+0-9.eE]+");
-  return std::regex_replace(read(path), elapsed, "\"elapsed_ms\":0");
-}
+std::string masked(const std::string& path) { return echoloc::testing::without_elapsed(read(path)); }
 
 // An evaluation's JSON without its timing fields (per segment and summarized).
 nlohmann::json untimed(const std::string& text) {
@@ -126,8 +123,7 @@ TEST_F(Mpi, BatchToStdoutAndEvaluateMatchOneProcess) {
   const ProcessOutcome one = alone(with({"batch"}));
   const ProcessOutcome two = mpirun(2, with({"batch"}));
   ASSERT_TRUE(one.exited && one.code == 0 && two.exited && two.code == 0) << one << two;
-  static const std::regex elapsed("\"elapsed_ms\":[-+0-9.eE]+");
-  EXPECT_EQ(std::regex_replace(one.out, elapsed, ""), std::regex_replace(two.out, elapsed, ""));
+  EXPECT_EQ(echoloc::testing::without_elapsed(one.out), echoloc::testing::without_elapsed(two.out));
   const ProcessOutcome e1 = alone(with({"evaluate", "--json"}));
   const ProcessOutcome e2 = mpirun(2, with({"evaluate", "--json"}));
   ASSERT_TRUE(e1.exited && e1.code == 0 && e2.exited && e2.code == 0) << e1 << e2;
