@@ -23,6 +23,8 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(pugixml REQUIRED)  # SVG and HTML as a DOM (pipeline/render, pipeline/report)
+find_package(yaml-cpp REQUIRED)  # map_server grid YAML (maps/grid); imported target yaml-cpp
+find_package(PNG REQUIRED)  # map_server grid images (maps/grid)
 # Optional: batch and evaluate spread their segments over an MPI job (cli/distribute.h,
 # docs/mpi.md). Without it everything builds and runs in one process as before.
 option(ECHOLOC_WITH_MPI "Use MPI (Open MPI) when it is found" ON)
@@ -62,6 +64,7 @@ add_subdirectory(baselines/mcl)
 add_subdirectory(evaluation)
 add_subdirectory(report)
 add_subdirectory(cli)
+include(cmake/EcholocInstall.cmake)  # cmake --install: the echoloc CMake package
 
 if(ECHOLOC_BUILD_TESTS)
   enable_testing()

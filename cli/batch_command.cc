@@ -15,6 +15,8 @@
 #include <boost/program_options.hpp>
 
 #include "cli/command.h"
+#include "cli/config_file.h"
+#include "cli/defaults.h"
 #include "cli/distribute.h"
 #include "cli/options.h"
 #include "cli/progress.h"
@@ -86,13 +88,14 @@ int batch(const std::vector<std::string>& args, Context& ctx) {
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log (echoloc-log/1)")
-      ("window", po::value<int>()->default_value(1), "W: frames per segment (1: single scans)")
-      ("stride", po::value<int>()->default_value(1), "S: frames between segment ends")
+      ("window", defaulted(1), "W: frames per segment (1: single scans)")
+      ("stride", defaulted(1), "S: frames between segment ends")
       ("manifest", po::value<std::string>(), "instead of --map and --log: the jobs of this echoloc-manifest/1 file, each written to DIR/<name>.jsonl")
-      ("out", po::value<std::string>()->default_value("-"), "JSON Lines output file, - for stdout (with --manifest: the folder DIR)");
+      ("out", defaulted(std::string("-")), "JSON Lines output file, - for stdout (with --manifest: the folder DIR)");
   // clang-format on
   desc.add(progress_options());
   desc.add(ro.describe());
+  desc.add(config_option({"relocation"}));
   po::variables_map vm;
   if (!parse("echoloc batch (--map M --log L [--window W] [--stride S] | --manifest M.json) [--out F] [options]", desc,
              args, vm, ctx))

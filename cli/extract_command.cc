@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/defaults.h"
 #include "data/carmen.h"
 #include "data/laser_points.h"
 #include "data/sonar_log.h"
 #include "maps/extract.h"
+#include "maps/grid_extract.h"
 #include "report/map_svg.h"
 
 namespace echoloc {
@@ -20,8 +22,10 @@ namespace po = boost::program_options;
 namespace {
 
 struct Selection {
-  int every = 1, offset = 0;
-  bool takes(std::size_t k) const { return k >= std::size_t(offset) && (k - offset) % every == 0; }
+  int every = 1, offset = 0, last = -1;  // last -1: to the end
+  bool takes(std::size_t k) const {
+    return k >= std::size_t(offset) && (last < 0 || k <= std::size_t(last)) && (k - offset) % every == 0;
+  }
 };
 
 // Each laser scan: its points in the map frame, seen from the laser (data/laser_points.h).
@@ -62,6 +66,87 @@ std::vector<ScanPoints> sonar_scans(const SonarLog& log, const std::string& path
   return out;
 }
 
+// The map's features counted by type into j: "planes", "corners", "edges", "cylinders".
+void count_types(const FeatureMap& map, nlohmann::ordered_json& j) {
+  std::map<std::string, int> types;
+  for (const Feature& f : map.features) ++types[to_string(f.target.type)];
+  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
+}
+
+// Peak resident memory of this process so far (VmHWM), in MB; -1 where /proc is absent.
+double peak_mb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
+
+// --grid: a map_server grid scanned by a virtual laser (maps/grid_extract.h).
+int grid_extract(const po::variables_map& vm, const std::string& out_path, double dot, GridExtractConfig gc,
+                 Context& ctx) {
+  const std::string in_path = vm["grid"].as<std::string>();
+  const auto started = std::chrono::steady_clock::now();
+  const GridRead read = read_grid(in_path);
+  GridExtraction ex = extract_grid(read.grid, gc);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  ex.map.name = vm.count("name") ? vm["name"].as<std::string>() : std::filesystem::path(in_path).filename().string();
+  if (ex.map.features.empty()) throw InputError(in_path + ": no wall or pillar survived extraction");
+  write_map(ex.map, out_path);
+  if (vm.count("svg")) {  // the map over the grid's occupied cells
+    ScanPoints occupied;
+    for (int j = 0; j < read.grid.height; ++j)
+      for (int i = 0; i < read.grid.width; ++i)
+        if (read.grid.at(i, j) == Cell::Occupied) occupied.points.push_back(read.grid.centre(i, j));
+    occupied.origins.push_back(Eigen::Vector2d::Zero());
+    const std::string svg_path = vm["svg"].as<std::string>();
+    std::ofstream svg(svg_path);
+    if (!(svg << map_svg(ex.map, std::span(&occupied, 1), dot)) || !svg.flush())
+      throw InputError(svg_path + ": write failed");
+  }
+  const GridExtractStats& s = ex.stats;
+  const GridReport& r = read.report;
+  nlohmann::ordered_json j{{"map", out_path},
+                           {"grid", {read.grid.width, read.grid.height}},
+                           {"resolution", read.grid.resolution},
+                           {"cells", {{"free", r.free}, {"occupied", r.occupied}, {"unknown", r.unknown}}},
+                           {"occupied_thresh_used", r.occupied_used},
+                           {"decision", r.decision},
+                           {"speckle_cells", s.speckle_cells},
+                           {"scans", s.extract.scans},
+                           {"points", s.extract.points},
+                           {"walls_merged", s.extract.walls_merged},
+                           {"walls_kept", s.extract.walls_kept},
+                           {"frontier_edges_dropped", s.frontier_edges},
+                           {"features", ex.map.features.size()}};
+  count_types(ex.map, j);
+  j["boundary_cells"] = s.boundary_cells;
+  j["coverage"] = s.coverage();
+  j["elapsed_ms"] = ms;
+  j["peak_mb"] = peak_mb();
+  ctx.out << j.dump() << "\n";
+  if (!ctx.out.flush()) throw InputError("-: write failed");
+  return 0;
+}
+
+// What `map extract` prints: the extraction's counts, by feature type, and how much it explained.
+nlohmann::ordered_json figures(const Extraction& ex, const ExtractConfig& c, const std::string& out_path, double ms) {
+  const ExtractStats& s = ex.stats;
+  nlohmann::ordered_json j{{"map", out_path},
+                           {"scans", s.scans},
+                           {"points", s.points},
+                           {"pieces", s.pieces},
+                           {"circles", s.circles},
+                           {"walls_merged", s.walls_merged},
+                           {"walls_kept", s.walls_kept},
+                           {"cylinders_merged", s.cylinders_merged},
+                           {"features", ex.map.features.size()}};
+  count_types(ex.map, j);
+  j["fit_distance"] = c.fit_distance;
+  j["explained"] = s.explained_fraction();
+  j["elapsed_ms"] = ms;
+  return j;
+}
+
 }  // namespace
 
 int map_extract(const std::vector<std::string>& args, Context& ctx) {
@@ -70,44 +155,62 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   double min_range = 0.05, max_range = 20.0, break_distance = -1.0, dot = 0.1;
   double merge_angle_deg = c.merge_angle / ExtractConfig::kDeg;
   int track = 10;
+  GridExtractConfig gc;
+  double beam_step_deg = gc.beam_step / GridExtractConfig::kDeg;
   po::options_description desc("echoloc map extract");
   // clang-format off
   desc.add_options()("carmen", po::value<std::string>(), "CARMEN laser log (plain or .gz), poses taken as true")
-      ("log", po::value<std::string>(), "or: sonar log with truth (echoloc-log/1); returns become points on the sensor axes")
+      ("log", po::value<std::string>(),
+       "or: sonar log with truth (echoloc-log/1); returns become points on the sensor axes")
+      ("grid", po::value<std::string>(), "or: ROS map_server occupancy grid (YAML beside a PGM or PNG image)")
       ("out", po::value<std::string>(), "output feature map (echoloc-map/1)")
       ("name", po::value<std::string>(), "map name (default: the input file's name)")
       ("svg", po::value<std::string>(), "also draw the map over the points into this SVG file")
-      ("svg-dot", po::value(&dot)->default_value(dot), "SVG: metres per drawn point (one dot per square)")
-      ("every", po::value(&sel.every)->default_value(sel.every), "use every N-th scan (frame) ...")
-      ("offset", po::value(&sel.offset)->default_value(sel.offset), "... starting at this one")
-      ("min-range", po::value(&min_range)->default_value(min_range), "metres: laser readings at or below are ignored")
-      ("max-range", po::value(&max_range)->default_value(max_range), "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
-      ("track", po::value(&track)->default_value(track), "--log: frames per scan of one sensor")
+      ("svg-dot", defaulted(&dot), "SVG: metres per drawn point (one dot per square)")
+      ("every", defaulted(&sel.every), "use every N-th scan (frame) ...")
+      ("offset", defaulted(&sel.offset), "... starting at this one")
+      ("last", defaulted(&sel.last), "... up to this one (-1: the last; a map of a drive's first half for a later visit)")
+      ("min-range", defaulted(&min_range), "metres: laser readings at or below are ignored")
+      ("max-range", defaulted(&max_range),
+       "metres: laser readings at or beyond are ignored (and at or beyond the log's maximum: no return)")
+      ("pose-spacing", defaulted(&gc.pose_spacing), "--grid: metres between the virtual laser's poses")
+      ("beam-step-deg", defaulted(&beam_step_deg), "--grid: degrees between the virtual laser's beams")
+      ("track", defaulted(&track), "--log: frames per scan of one sensor")
       ("break-distance", po::value(&break_distance), "metres: gap that starts a new cluster (default 0.10; --log: 0.5)")
-      ("split-tolerance", po::value(&c.scan.split_tolerance)->default_value(c.scan.split_tolerance), "metres: split a piece where a point is farther from its chord")
-      ("min-points", po::value(&c.scan.min_points)->default_value(c.scan.min_points), "fewest points of a piece")
-      ("merge-angle-deg", po::value(&merge_angle_deg)->default_value(merge_angle_deg), "degrees: collinear pieces differ by less")
-      ("merge-distance", po::value(&c.merge_distance)->default_value(c.merge_distance), "metres: ... and lie this close to one line")
-      ("merge-gap", po::value(&c.merge_gap)->default_value(c.merge_gap), "metres: ... and leave a gap no wider")
-      ("duplicate-distance", po::value(&c.duplicate_distance)->default_value(c.duplicate_distance), "metres: overlapping parallel walls this close are one")
-      ("min-scans", po::value(&c.min_scans)->default_value(c.min_scans), "walls seen in fewer scans are dropped")
-      ("min-wall-length", po::value(&c.min_wall_length)->default_value(c.min_wall_length), "metres: shorter walls are dropped")
-      ("junction-distance", po::value(&c.junction_distance)->default_value(c.junction_distance), "metres: wall ends this close to a junction are joined")
-      ("min-jamb-scans", po::value(&c.min_jamb_scans)->default_value(c.min_jamb_scans), "a free wall end is an edge only if this many scans saw a surface end there (0: always)")
-      ("min-point-scans", po::value(&c.min_point_scans)->default_value(c.min_point_scans), "corners and edges seen in this many scans are added where walls do not give them")
-      ("min-cylinder-scans", po::value(&c.min_cylinder_scans)->default_value(c.min_cylinder_scans), "cylinders seen in fewer scans are dropped")
-      ("fit-distance", po::value(&c.fit_distance)->default_value(c.fit_distance), "metres: a point this close to a feature is explained");
+      ("split-tolerance", defaulted(&c.scan.split_tolerance),
+       "metres: split a piece where a point is farther from its chord")
+      ("min-points", defaulted(&c.scan.min_points), "fewest points of a piece")
+      ("merge-angle-deg", defaulted(&merge_angle_deg), "degrees: collinear pieces differ by less")
+      ("merge-distance", defaulted(&c.merge_distance), "metres: ... and lie this close to one line")
+      ("merge-gap", defaulted(&c.merge_gap), "metres: ... and leave a gap no wider")
+      ("duplicate-distance", defaulted(&c.duplicate_distance), "metres: overlapping parallel walls this close are one")
+      ("min-scans", defaulted(&c.min_scans), "walls seen in fewer scans are dropped")
+      ("min-wall-length", defaulted(&c.min_wall_length), "metres: shorter walls are dropped")
+      ("junction-distance", defaulted(&c.junction_distance), "metres: wall ends this close to a junction are joined")
+      ("min-jamb-scans", defaulted(&c.min_jamb_scans),
+       "a free wall end is an edge only if this many scans saw a surface end there (0: always)")
+      ("min-point-scans", defaulted(&c.min_point_scans),
+       "corners and edges seen in this many scans are added where walls do not give them")
+      ("min-cylinder-scans", defaulted(&c.min_cylinder_scans), "cylinders seen in fewer scans are dropped")
+      ("fit-distance", defaulted(&c.fit_distance), "metres: a point this close to a feature is explained");
   // clang-format on
   po::variables_map vm;
-  if (!parse("echoloc map extract (--carmen FILE | --log FILE) --out MAP [--svg FILE] [options]", desc, args, vm, ctx))
+  if (!parse("echoloc map extract (--carmen FILE | --log FILE | --grid MAP.yaml) --out MAP [--svg FILE] [options]",
+             desc, args, vm, ctx))
     return 0;
-  if (vm.count("carmen") == vm.count("log")) throw UsageError("give exactly one of --carmen FILE or --log FILE");
+  if (vm.count("carmen") + vm.count("log") + vm.count("grid") != 1)
+    throw UsageError("give exactly one of --carmen FILE, --log FILE or --grid MAP.yaml");
   if (sel.every < 1 || sel.offset < 0) throw UsageError("--every must be at least 1 and --offset at least 0");
   if (track < 1) throw UsageError("--track must be at least 1");
   if (!(min_range >= 0.0 && max_range > min_range)) throw UsageError("0 <= --min-range < --max-range required");
   if (!(dot > 0.0)) throw UsageError("--svg-dot must be positive");
   c.merge_angle = merge_angle_deg * ExtractConfig::kDeg;
   const std::string out_path = required(vm, "out");
+  if (vm.count("grid")) {
+    gc.extract = c;
+    gc.beam_step = beam_step_deg * GridExtractConfig::kDeg;
+    return grid_extract(vm, out_path, dot, gc, ctx);
+  }
   const std::string in_path = vm.count("carmen") ? vm["carmen"].as<std::string>() : vm["log"].as<std::string>();
   c.scan.break_distance = break_distance >= 0.0 ? break_distance : vm.count("log") ? 0.5 : c.scan.break_distance;
 
@@ -130,23 +233,7 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
     if (!(svg << map_svg(ex.map, scans, dot)) || !svg.flush()) throw InputError(svg_path + ": write failed");
   }
 
-  std::map<std::string, int> types;
-  for (const Feature& f : ex.map.features) ++types[to_string(f.target.type)];
-  const ExtractStats& s = ex.stats;
-  nlohmann::ordered_json j{{"map", out_path},
-                           {"scans", s.scans},
-                           {"points", s.points},
-                           {"pieces", s.pieces},
-                           {"circles", s.circles},
-                           {"walls_merged", s.walls_merged},
-                           {"walls_kept", s.walls_kept},
-                           {"cylinders_merged", s.cylinders_merged},
-                           {"features", ex.map.features.size()}};
-  for (const char* t : {"plane", "corner", "edge", "cylinder"}) j[std::string(t) + "s"] = types[t];
-  j["fit_distance"] = c.fit_distance;
-  j["explained"] = s.explained_fraction();
-  j["elapsed_ms"] = ms;
-  ctx.out << j.dump() << "\n";
+  ctx.out << figures(ex, c, out_path, ms).dump() << "\n";
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;
 }

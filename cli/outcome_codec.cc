@@ -8,9 +8,12 @@
 namespace echoloc {
 namespace {
 
-// A field added to one of these structs must be added to the codec below too.
+// A field added to one of these structs must be added to the codec below too. (Sizes catch most
+// additions, not all: a bool can fill padding, as RelocationResult::ambiguous did.)
 static_assert(sizeof(Match) == 16, "Match changed: update cli/outcome_codec.cc");
-static_assert(sizeof(Solution) == 48 + sizeof(std::vector<Match>), "Solution changed: update cli/outcome_codec.cc");
+static_assert(sizeof(KeyframePose) == 32, "KeyframePose changed: update cli/outcome_codec.cc");
+static_assert(sizeof(Solution) == 48 + sizeof(std::vector<Match>) + sizeof(std::vector<KeyframePose>),
+              "Solution changed: update cli/outcome_codec.cc");
 static_assert(sizeof(SearchStats) == 40, "SearchStats changed: update cli/outcome_codec.cc");
 static_assert(sizeof(RelocationResult) == sizeof(std::vector<Solution>) + 8 + sizeof(SearchStats),
               "RelocationResult changed: update cli/outcome_codec.cc");
@@ -58,12 +61,15 @@ std::string encode_outcome(const SegmentOutcome& o) {
   w.put(o.complete);
   const RelocationResult& r = o.result;
   w.put(r.complete);
+  w.put(r.ambiguous);
   w.put(r.stats);
   w.put(std::uint64_t(r.solutions.size()));
   for (const Solution& s : r.solutions) {
     w.put(s.pose.x), w.put(s.pose.y), w.put(s.pose.theta), w.put(s.matches), w.put(s.rms), w.put(s.cluster_size);
     w.put(std::uint64_t(s.assignment.size()));
     for (const Match& m : s.assignment) w.put(m);
+    w.put(std::uint64_t(s.trajectory.size()));
+    for (const KeyframePose& k : s.trajectory) w.put(k);
   }
   return std::move(w.bytes);
 }
@@ -76,13 +82,16 @@ SegmentOutcome decode_outcome(std::string_view bytes) {
   o.elapsed_ms = r.get<double>(), o.cpu_ms = r.get<double>();
   o.complete = r.get<bool>();
   o.result.complete = r.get<bool>();
+  o.result.ambiguous = r.get<bool>();
   o.result.stats = r.get<SearchStats>();
-  o.result.solutions.resize(r.count(44));
+  o.result.solutions.resize(r.count(56));  // the bytes of a solution without matches or keyframes
   for (Solution& s : o.result.solutions) {
     s.pose.x = r.get<double>(), s.pose.y = r.get<double>(), s.pose.theta = r.get<double>();
     s.matches = r.get<int>(), s.rms = r.get<double>(), s.cluster_size = r.get<int>();
     s.assignment.resize(r.count(sizeof(Match)));
     for (Match& m : s.assignment) m = r.get<Match>();
+    s.trajectory.resize(r.count(sizeof(KeyframePose)));
+    for (KeyframePose& k : s.trajectory) k = r.get<KeyframePose>();
   }
   if (!r.done()) throw Error("segment outcome: trailing bytes");
   return o;

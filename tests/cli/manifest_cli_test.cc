@@ -115,10 +115,12 @@ TEST(OutcomeCodec, RoundTripsSeededOutcomesBitForBit) {
     o.correct_rank = int(rng() % 3), o.position_error = u(rng), o.heading_error = std::nan("");
     o.elapsed_ms = u(rng), o.cpu_ms = u(rng), o.complete = rng() % 2;
     o.result.complete = rng() % 2;
+    o.result.ambiguous = rng() % 2;
     o.result.stats = {(long long)rng(), (long long)rng(), (long long)rng(), (long long)rng(), (long long)rng()};
     for (int s = 0; s < o.solutions; ++s) {
-      Solution sol{{u(rng), u(rng), u(rng)}, int(rng() % 200), u(rng), int(rng() % 4), {}};
+      Solution sol{{u(rng), u(rng), u(rng)}, int(rng() % 200), u(rng), int(rng() % 4), {}, {}};
       for (int k = int(rng() % 30); k > 0; --k) sol.assignment.push_back({int(rng() % 500), int(rng() % 90), u(rng)});
+      for (int k = int(rng() % 4); k > 0; --k) sol.trajectory.push_back({{u(rng), u(rng), u(rng)}, u(rng)});
       o.result.solutions.push_back(sol);
     }
     const std::string bytes = encode_outcome(o);
@@ -126,10 +128,14 @@ TEST(OutcomeCodec, RoundTripsSeededOutcomesBitForBit) {
     const SegmentOutcome d = decode_outcome(bytes);
     EXPECT_EQ(d.first, o.first);
     EXPECT_EQ(d.elapsed_ms, o.elapsed_ms);
+    EXPECT_EQ(d.result.ambiguous, o.result.ambiguous);
     ASSERT_EQ(d.result.solutions.size(), o.result.solutions.size());
     for (std::size_t s = 0; s < d.result.solutions.size(); ++s) {
       EXPECT_EQ(d.result.solutions[s].pose.theta, o.result.solutions[s].pose.theta);
       EXPECT_EQ(d.result.solutions[s].assignment.size(), o.result.solutions[s].assignment.size());
+      ASSERT_EQ(d.result.solutions[s].trajectory.size(), o.result.solutions[s].trajectory.size());
+      for (std::size_t k = 0; k < d.result.solutions[s].trajectory.size(); ++k)
+        EXPECT_EQ(d.result.solutions[s].trajectory[k].travelled, o.result.solutions[s].trajectory[k].travelled);
     }
     EXPECT_THROW(decode_outcome(bytes.substr(0, bytes.size() - 1)), Error);
     EXPECT_THROW(decode_outcome(bytes + "x"), Error);
