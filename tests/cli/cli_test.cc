@@ -122,9 +122,11 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const bool is_map = f.file.rfind("map-", 0) == 0, is_result = f.file.rfind("result-", 0) == 0;
   const bool is_config = f.file.rfind("config-", 0) == 0;
-  const bool is_grid = f.file.rfind("grid-", 0) == 0;      // map_server grids through map extract --grid
-  const bool is_sensor = f.file.rfind("sensor-", 0) == 0;  // sensor models through relocate --sensor-model
-  ASSERT_TRUE(is_map || is_result || is_config || is_grid || is_sensor || f.file.rfind("log-", 0) == 0) << f.file;
+  const bool is_grid = f.file.rfind("grid-", 0) == 0;          // map_server grids through map extract --grid
+  const bool is_sensor = f.file.rfind("sensor-", 0) == 0;      // sensor models through relocate --sensor-model
+  const bool is_manifest = f.file.rfind("manifest-", 0) == 0;  // batch --manifest
+  ASSERT_TRUE(is_map || is_result || is_config || is_grid || is_sensor || is_manifest || f.file.rfind("log-", 0) == 0)
+      << f.file;
   std::vector<std::string> args =
       is_grid
           ? std::vector<std::string>{"map", "extract", "--grid", path, "--out", (scratch() / "bad grid.json").string()}
@@ -144,6 +146,7 @@ TEST_P(CliBadFixture, RejectsWithOneLine) {
                                              "0"};
   if (is_config) args.insert(args.end(), {"--config", path});
   if (is_sensor) args.insert(args.end(), {"--sensor-model", path});
+  if (is_manifest) args = {"batch", "--manifest", path, "--out", (scratch() / "bad manifest out").string()};
   const Outcome r = run_echoloc(args);
   expect_one_line_failure(r);
   EXPECT_EQ(r.code, 1) << "bad input is status 1 (cli/cli.h)\n" << r;
