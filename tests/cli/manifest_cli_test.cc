@@ -3,6 +3,7 @@
 // longer than its log) names the manifest and the job, and writes nothing; the option mixes
 // that make no sense are usage errors. The outcome codec evaluate sends between ranks.
 #include <filesystem>
+#include <string>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -38,8 +39,8 @@ std::string masked(const std::string& path) {
 class ManifestCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    char pattern[] = "/tmp/echoloc-manifest-test-XXXXXX";
-    ASSERT_NE(::mkdtemp(pattern), nullptr);
+    std::string pattern = (fs::temp_directory_path() / "echoloc-manifest-test-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
     dir_ = pattern;
   }
   void TearDown() override { fs::remove_all(dir_); }
