@@ -91,7 +91,11 @@ $later
 - On the real Infinite Corridor the locked hypothesis's heading can drift 5-9 deg while it is carried through open
   stretches with few returns (10 front sonars, 3.4 returns a frame), and the covariance says 1-2 deg: its position then
   slides sideways until the returns stop fitting and the lock ends. Those frames come out \`ambiguous\` (coverage below
-  95 %), and with the map of the first half only, the stretches the first half never saw come out \`ambiguous\` too.
+  95 %), and a few stay locked too long (the false locks above).
+- On a later visit the map covers only what the first half saw and its features are fewer: the stretches the first
+  half never saw mostly come out \`ambiguous\`, but on CSAIL and Intel a hypothesis slid along look-alike walls stays
+  locked (the false locks above): the sure-pose test (3 sigma inside 1 m / 10 deg) trusts a covariance that the
+  matches keep small.
   Tried and measured worse (more false locks): without the bearing term; each target once per frame with Huber
   weights; map sigma 0.08 m; searching again every 20 frames while locked (and 100 s of CPU).
 - MCL over the whole drive, side by side in the same run, is not built yet.
