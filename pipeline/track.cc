@@ -24,7 +24,6 @@ struct Step {
 struct Hypothesis {
   int id = 0;
   double score = 0;        // log-likelihood of the frames it was carried through (plus its birth)
-  double travelled = 0;    // metres of odometry since its birth
   int confirmed = 0;       // later searches that found it again
   std::deque<double> fit;  // its last fit_frames frames' log-likelihood over "all clutter"
   std::vector<Step> history;
@@ -131,9 +130,8 @@ class Tracker {
 
  private:
   // Moves every live hypothesis to frame k and lets frame k's returns score and update it.
-  double advance(int k) {
+  void advance(int k) {
     const Pose2 delta = odometry_step(log_, k - 1, k);
-    const double d = std::hypot(delta.x, delta.y);
     std::vector<double> ranges;
     const FrameReturns frame = returns_of(log_, k, ranges);
     for (int id : alive_) {
@@ -142,7 +140,6 @@ class Tracker {
       const FrameUpdate u = update(relocator_.relocator().scene(), prior, frame, config_.beam);
       ++stats_.updates;
       h.score += u.log_likelihood;
-      h.travelled += d;
       if (u.returns > 0 || u.log_likelihood != 0.0) push_fit(h.fit, u.log_likelihood - u.log_null, config_.fit_frames);
       h.history.push_back({k, prior, u.posterior});
     }
@@ -160,7 +157,6 @@ class Tracker {
       if (static_cast<int>(kept.size()) < config_.max_hypotheses) kept.push_back(id);
     }
     alive_ = std::move(kept);
-    return d;
   }
 
   // Hypotheses from the search over the segment ending at frame k. False if too few frames.
