@@ -89,6 +89,26 @@ double sigma2(const BeamModel& m, double z) {
   return s * s + m.map_sigma * m.map_sigma;
 }
 
+// Whether z is an echo within the sonar's limits.
+bool echo_in_limits(double z, const BeamModel& m) { return std::isfinite(z) && z >= m.min_range && z <= m.max_range; }
+
+// Step 3 for one return of range z: the heard target with the smallest normalised innovation
+// nu^2 / S, S = H P H^T + sigma(z)^2, within the gate (none: nothing explains it).
+struct Gated {
+  const Heard* heard = nullptr;
+  double m = 0, S = 0;
+};
+Gated best_gated(const std::vector<Heard>& heard, const Eigen::Matrix3d& P, double z, const BeamModel& model) {
+  Gated best;
+  best.m = model.gate;
+  for (const Heard& h : heard) {
+    const double S = h.H * P * h.H.transpose() + sigma2(model, z);
+    const double nu = z - h.range, m = nu * nu / S;
+    if (m <= best.m) best = {&h, m, S};
+  }
+  return best;
+}
+
 // The pose difference a - b with the angle wrapped.
 Eigen::Vector3d minus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.y - b.y, wrap_angle(a.theta - b.theta)}; }
 
@@ -163,16 +183,10 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
   std::vector<Heard> heard;
 
   // Step 3 at the predicted pose: each return's best gated target, and the beam model.
-  struct Match {
-    int sensor;
-    double z;
-    int target;
-  };
-  std::vector<Match> matches;
   const Eigen::Matrix3d& P = predicted.cov;
   for (std::size_t i = 0; i < frame.sensors.size(); ++i) {
     const double z = frame.ranges[i];
-    const bool echo = std::isfinite(z) && z >= model.min_range && z <= model.max_range;
+    const bool echo = echo_in_limits(z, model);
     const double reach = echo ? std::min(model.max_range, z + 1.0) : model.max_range;
     audible(scene, predicted.pose, frame.sensors[i], model, widen, reach, near, heard);
     // The first target the sensor's own cone (not widened) should hear: a miss if nothing or
@@ -189,18 +203,8 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
     }
     ++u.returns;
     u.log_null += log_clutter;
-    const Heard* best = nullptr;
-    double best_m = model.gate, best_S = 0;
-    for (const Heard& h : heard) {
-      const double S = h.H * P * h.H.transpose() + sigma2(model, z);
-      const double nu = z - h.range;
-      const double m = nu * nu / S;
-      if (m <= best_m) {
-        best = &h;
-        best_m = m;
-        best_S = S;
-      }
-    }
+    const Gated gated = best_gated(heard, P, z, model);
+    const Heard* best = gated.heard;
     if (first && (!best || first->range < best->range)) {
       const double S = first->H * P * first->H.transpose() + sigma2(model, z);
       if (z - first->range > 3.0 * std::sqrt(S))
@@ -210,13 +214,12 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
       u.log_likelihood += log_clutter;
       continue;
     }
-    const double hit = (1.0 - model.clutter) * model.detection[index(best->type)] * std::exp(-0.5 * best_m) /
-                       std::sqrt(2.0 * kPi * best_S);
+    const double hit = (1.0 - model.clutter) * model.detection[index(best->type)] * std::exp(-0.5 * gated.m) /
+                       std::sqrt(2.0 * kPi * gated.S);
     u.log_likelihood += std::log(hit + clutter_density);
-    matches.push_back({static_cast<int>(i), z, best->target});
     ++u.matched;
   }
-  if (matches.empty()) return u;
+  if (u.matched == 0) return u;
 
   // Step 4: least squares against the prediction, matches redone at the refined pose.
   const Eigen::Matrix3d info_prior = P.inverse();
@@ -228,18 +231,9 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
     int used = 0;
     for (std::size_t i = 0; i < frame.sensors.size(); ++i) {
       const double z = frame.ranges[i];
-      if (!(std::isfinite(z) && z >= model.min_range && z <= model.max_range)) continue;
+      if (!echo_in_limits(z, model)) continue;
       audible(scene, x, frame.sensors[i], model, widen, std::min(model.max_range, z + 1.0), near, heard);
-      const Heard* best = nullptr;
-      double best_m = model.gate;
-      for (const Heard& h : heard) {
-        const double S = h.H * cov * h.H.transpose() + sigma2(model, z);
-        const double nu = z - h.range;
-        if (nu * nu / S <= best_m) {
-          best = &h;
-          best_m = nu * nu / S;
-        }
-      }
+      const Heard* best = best_gated(heard, cov, z, model).heard;
       if (!best) continue;
       const double w = 1.0 / sigma2(model, z);
       A += best->H.transpose() * best->H * w;

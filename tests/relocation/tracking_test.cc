@@ -58,12 +58,24 @@ std::vector<Scan> scans(const testing::Dataset& d, int count, unsigned seed) {
   return out;
 }
 
+// Building5 with a B21 ring and the tracker's beam model at the log's range limit.
+struct Building5 {
+  testing::Dataset d = testing::shipped_dataset("building5", "scans");
+  Scene scene = make_scene(d.map);
+  std::vector<Pose2> ring = ring_b21();
+  BeamModel model = [&] {
+    BeamModel m;
+    m.max_range = d.log.max_range;
+    return m;
+  }();
+};
+
 TEST(Tracking, AnUpdateFromAPerturbedPriorMovesTowardsTheTruth) {
-  const testing::Dataset d = testing::shipped_dataset("building5", "scans");
-  const Scene scene = make_scene(d.map);
-  const std::vector<Pose2> ring = ring_b21();
-  BeamModel model;
-  model.max_range = d.log.max_range;
+  const Building5 b;
+  const testing::Dataset& d = b.d;
+  const Scene& scene = b.scene;
+  const std::vector<Pose2>& ring = b.ring;
+  const BeamModel& model = b.model;
   std::mt19937_64 rng(7);
   std::normal_distribution<double> xy(0.0, 0.08), th(0.0, 0.03);
   int closer = 0, n = 0;
@@ -88,11 +100,11 @@ TEST(Tracking, AnUpdateFromAPerturbedPriorMovesTowardsTheTruth) {
 }
 
 TEST(Tracking, TheTruthExplainsAFrameBetterThanAPlaceAMetreAway) {
-  const testing::Dataset d = testing::shipped_dataset("building5", "scans");
-  const Scene scene = make_scene(d.map);
-  const std::vector<Pose2> ring = ring_b21();
-  BeamModel model;
-  model.max_range = d.log.max_range;
+  const Building5 b;
+  const testing::Dataset& d = b.d;
+  const Scene& scene = b.scene;
+  const std::vector<Pose2>& ring = b.ring;
+  const BeamModel& model = b.model;
   int better = 0, n = 0;
   for (const Scan& s : scans(d, 40, 11)) {
     PoseBelief at;
