@@ -21,18 +21,44 @@ struct Step {
   PoseBelief prior, posterior;
 };
 
-struct Hypothesis {
-  int id = 0;
-  double score = 0;        // log-likelihood of the frames it was carried through (plus its birth)
-  int confirmed = 0;       // later searches that found it again
-  std::deque<double> fit;  // its last fit_frames frames' log-likelihood over "all clutter"
-  std::vector<Step> history;
-  const PoseBelief& belief() const { return history.back().posterior; }
-  double recent_fit() const {
+// How a frame's returns fit a hypothesis: their log-likelihood over "all clutter", and what
+// the beam model expects that to be if the hypothesis is right (relocation/tracking.h).
+struct Fit {
+  double fit = 0, expected = 0, variance = 0;
+};
+
+// The last few frames' fits.
+class RecentFit {
+ public:
+  void push(const FrameUpdate& u, int frames) {
+    if (u.returns == 0 && u.log_likelihood == 0.0) return;  // a frame that says nothing
+    fits_.push_back({u.log_likelihood - u.log_null, u.expected_fit, u.expected_fit_var});
+    while (static_cast<int>(fits_.size()) > frames) fits_.pop_front();
+  }
+  // The log-likelihood over "all clutter" (the CUSUM-like fit test of TrackConfig::fit_margin).
+  double sum() const {
     double s = 0;
-    for (double f : fit) s += f;
+    for (const Fit& f : fits_) s += f.fit;
     return s;
   }
+  // How many standard deviations the fit lies below what the right place would give.
+  double shortfall() const {
+    double f = 0, e = 0, v = 0;
+    for (const Fit& x : fits_) f += x.fit, e += x.expected, v += x.variance;
+    return v > 0.0 ? (e - f) / std::sqrt(v) : 0.0;
+  }
+
+ private:
+  std::deque<Fit> fits_;
+};
+
+struct Hypothesis {
+  int id = 0;
+  double score = 0;   // log-likelihood of the frames it was carried through (plus its birth)
+  int confirmed = 0;  // later searches that found it again
+  RecentFit fit;      // its last fit_frames frames
+  std::vector<Step> history;
+  const PoseBelief& belief() const { return history.back().posterior; }
 };
 
 Pose2 odometry_step(const SonarLog& log, int from, int to) {
@@ -61,11 +87,6 @@ bool sure(const PoseBelief& b, const TrackConfig& c) {
 }
 
 double cpu_ms() { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-void push_fit(std::deque<double>& fit, double value, int frames) {
-  fit.push_back(value);
-  while (static_cast<int>(fit.size()) > frames) fit.pop_front();
-}
 
 // The two-filter (Rauch-Tung-Striebel) smoother over one hypothesis's history, frames up to
 // `last`: x_s(j) = x_f(j) + C (x_s(j+1) - x_p(j+1)), C = P_f(j) F^T P_p(j+1)^-1,
@@ -118,8 +139,12 @@ class Tracker {
       if (k > first_) advance(k);
       const bool locked_before = k > first_ && status_[k - 1 - first_] == TrackStatus::Locked;
       // Seeds come from segments that do not overlap: each search sees returns the last did not.
-      const bool fits = !alive_.empty() && pool_[alive_.front()].recent_fit() >= -config_.fit_margin;
-      if (!locked_before && (!fits || k - last_seed_ >= config_.window)) {
+      // While locked, a search runs only when the lock explains less than the right place would.
+      const Hypothesis* best = alive_.empty() ? nullptr : &pool_[alive_.front()];
+      const bool fits = best && best->fit.sum() >= -config_.fit_margin;
+      const bool falls_short = !best || best->fit.shortfall() > config_.search_shortfall;
+      const bool due = k - last_seed_ >= config_.window;
+      if (locked_before ? falls_short && due : !fits || due) {
         if (seed(k)) last_seed_ = k;
       }
       decide(k, locked_before);
@@ -140,7 +165,7 @@ class Tracker {
       const FrameUpdate u = update(relocator_.relocator().scene(), prior, frame, config_.beam);
       ++stats_.updates;
       h.score += u.log_likelihood;
-      if (u.returns > 0 || u.log_likelihood != 0.0) push_fit(h.fit, u.log_likelihood - u.log_null, config_.fit_frames);
+      h.fit.push(u, config_.fit_frames);
       h.history.push_back({k, prior, u.posterior});
     }
     // Merge hypotheses that agree (the better keeps its history), drop the inconsistent and
@@ -149,7 +174,7 @@ class Tracker {
     std::vector<int> kept;
     for (int id : alive_) {
       const Hypothesis& h = pool_[id];
-      if (h.recent_fit() < -2.0 * config_.fit_margin) continue;
+      if (h.fit.sum() < -2.0 * config_.fit_margin) continue;
       if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
       if (std::any_of(kept.begin(), kept.end(),
                       [&](int o) { return same_place(pool_[o].belief().pose, h.belief().pose, config_); }))
@@ -208,7 +233,7 @@ class Tracker {
     const double rival = alive_.size() > 1 ? pool_[alive_[1]].score : -std::numeric_limits<double>::infinity();
     const bool was_this = locked_before && locked_by_[i - 1] == b.id;
     const double margin = was_this ? config_.unlock_margin : config_.lock_margin;
-    const bool consistent = b.recent_fit() >= -config_.fit_margin;
+    const bool consistent = b.fit.sum() >= -config_.fit_margin;
     const bool locks =
         consistent && sure(b.belief(), config_) && b.score - rival >= margin && (was_this || b.confirmed >= 1);
     status_[i] = locks ? TrackStatus::Locked : TrackStatus::Ambiguous;
@@ -222,16 +247,14 @@ class Tracker {
   // from its smoothed belief there, as far as it explains the returns.
   std::vector<std::pair<int, PoseBelief>> back_from(PoseBelief belief, int born) {
     std::vector<std::pair<int, PoseBelief>> out;
-    std::deque<double> fit;
+    RecentFit fit;
     std::vector<double> ranges;
     for (int j = born - 1; j >= first_; --j) {
       const PoseBelief prior = predict(belief, odometry_step(log_, j + 1, j), config_.odometry);
       const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
       ++stats_.updates;
-      if (u.returns > 0 || u.log_likelihood != 0.0) push_fit(fit, u.log_likelihood - u.log_null, config_.fit_frames);
-      double f = 0;
-      for (double v : fit) f += v;
-      if (f < -config_.fit_margin) break;
+      fit.push(u, config_.fit_frames);
+      if (fit.sum() < -config_.fit_margin) break;
       belief = u.posterior;
       out.push_back({j, belief});
     }
@@ -336,6 +359,7 @@ void TrackConfig::validate() const {
   if (!(birth_penalty >= 0.0) || !(prune_margin > lock_margin))
     throw ConfigError("track: birth_penalty must be >= 0 and prune_margin > lock_margin");
   if (!(fit_margin > 0.0) || fit_frames < 1) throw ConfigError("track: fit_margin > 0 and fit_frames >= 1 are needed");
+  if (!std::isfinite(search_shortfall)) throw ConfigError("track: search_shortfall must be finite");
   if (!(lock_sigma.minCoeff() > 0.0)) throw ConfigError("track: lock_sigma must be > 0");
   if (!(merge_xy > 0.0 && merge_theta > 0.0)) throw ConfigError("track: merge tolerances must be > 0");
   if (max_hypotheses < 1) throw ConfigError("track: max_hypotheses must be at least 1");

@@ -53,6 +53,12 @@ struct TrackConfig {
   // (docs/track.md).
   double fit_margin = 8.0;
   int fit_frames = 6;
+  // A locked hypothesis whose last fit_frames frames explain their returns this many standard
+  // deviations less than the beam model expects of the right place (FrameUpdate::expected_fit)
+  // calls for a search (at most one per window): a rival found there ends a lock that has slid.
+  // At the true poses of the real logs 1-5 % of 6-frame windows fall 2 deviations short, and a
+  // locked hypothesis that has slid 0.5 m / 10 deg on CSAIL 1-4 (docs/track.md).
+  double search_shortfall = 2.0;
   // A frame is locked only where its pose is this sure (1-sigma of position along its worst
   // axis, m; of heading, rad): three of them inside the bound past which a lock is false
   // (1 m, 10 deg). Over ground the map does not cover, the odometry alone soon exceeds it.

@@ -78,6 +78,12 @@ struct FrameUpdate {
   double log_null = 0;        // of the same returns if all were clutter (the "nowhere" model)
   int returns = 0;            // echoes in the frame
   int matched = 0;            // of them, matched to a map target
+  // What log_likelihood - log_null is expected to be if the predicted pose is right, and its
+  // variance: each sensor that should hear a target (the first in its cone) hears it with the
+  // type's detection probability or misses it (a Bernoulli per sensor; clutter adds nothing
+  // over the "nowhere" model). A hypothesis far below this explains less than the right place
+  // would: it has slid or was never right (pipeline/track.h searches again).
+  double expected_fit = 0, expected_fit_var = 0;
 };
 
 // Moves a belief by the odometry increment `delta` (in the robot frame of the earlier pose),

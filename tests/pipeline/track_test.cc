@@ -40,10 +40,18 @@ SonarLog random_drive(const FeatureMap& map, const std::string& env, unsigned se
 }
 
 TrackScore tracked(const FeatureMap& map, const SonarLog& log, const RelocationConfig& config, int first = 0,
-                   int last = -1) {
+                   int last = -1, const TrackConfig& track_config = {}) {
   const SegmentRelocator relocator(map, config);
   if (last < 0) last = static_cast<int>(log.frames.size()) - 1;
-  return score_track(track(relocator, log, first, last, TrackConfig{}), log, 0.0);
+  return score_track(track(relocator, log, first, last, track_config), log, 0.0);
+}
+
+RelocationConfig for_log(const SonarLog& log) {
+  RelocationConfig config;
+  config.min_range = log.min_range;
+  config.max_range = log.max_range;
+  config.threads = 1;
+  return config;
 }
 
 struct DriveCase {
@@ -115,15 +123,25 @@ TEST(Track, AKidnappedRobotsLockEndsAndANewOneFormsWhereItWasPut) {
 TEST(Track, TheRealIntelDriveLocksEverywhereWithoutAFalseLock) {
   const FeatureMap map = read_map(kRoot + "/maps/real/intel_real.json");
   const SonarLog log = read_log(kRoot + "/data/real/intel-sonar.json");
-  RelocationConfig config;
-  config.min_range = log.min_range;
-  config.max_range = log.max_range;
-  config.threads = 1;
-  const TrackScore s = tracked(map, log, config);
+  const TrackScore s = tracked(map, log, for_log(log));
   EXPECT_EQ(s.false_locks, 0);
   EXPECT_GE(s.coverage, 0.95);
   EXPECT_GE(s.within_loose, 0.95);
   EXPECT_LE(s.metres_before_online_lock, 30.0);
+}
+
+// The end of the real CSAIL drive: a lock is carried into a room where its heading slides 10 deg
+// while its covariance says 1. Its returns then fit less than the right place's would, the search
+// that this calls for finds the right place, and the slid lock ends before it is false.
+TEST(Track, ALockThatSlidOnARealDriveEndsBeforeItIsFalse) {
+  const FeatureMap map = read_map(kRoot + "/maps/real/csail_real.json");
+  const SonarLog log = read_log(kRoot + "/data/real/csail-sonar.json");
+  const int last = static_cast<int>(log.frames.size()) - 1;
+  const TrackScore s = tracked(map, log, for_log(log), last - 75, last);
+  std::printf("[ measured ] CSAIL frames %d-%d: coverage %.3f, within 0.25 m / 10 deg %.3f, %d false locks\n",
+              last - 75, last, s.coverage, s.within_loose, s.false_locks);
+  EXPECT_EQ(s.false_locks, 0);
+  EXPECT_GE(s.coverage, 0.9);
 }
 
 TEST(Track, ALogWithoutOdometryOrReturnsNeverLocks) {
