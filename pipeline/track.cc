@@ -254,7 +254,7 @@ class Tracker {
       const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
       ++stats_.updates;
       fit.push(u, config_.fit_frames);
-      if (fit.sum() < -config_.fit_margin) break;
+      if (fit.sum() < -config_.fit_margin || fit.shortfall() > config_.search_shortfall) break;
       belief = u.posterior;
       out.push_back({j, belief});
     }
@@ -279,7 +279,10 @@ class Tracker {
       int end = i;
       while (end + 1 < n && status_[end + 1] == TrackStatus::Locked && locked_by_[end + 1] == locked_by_[i]) ++end;
       const Hypothesis& h = pool_[locked_by_[i]];
-      const auto own = smoothed(log_, h.history, first_ + end);
+      // Its smoothed history over the stretch: before the lock its own estimates came from a wide
+      // prior and may hold wrong matches, so those frames are tracked back from the lock instead.
+      auto own = smoothed(log_, h.history, first_ + end);
+      own.erase(own.begin(), std::find_if(own.begin(), own.end(), [&](const auto& fb) { return fb.first >= first_ + i; }));
       for (const auto& [frame, b] : own) estimates[frame - first_].push_back({sources, b});
       if (!own.empty())
         for (const auto& [frame, b] : back_from(own.front().second, own.front().first))
