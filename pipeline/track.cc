@@ -88,7 +88,7 @@ bool sure(const PoseBelief& b, const TrackConfig& c) {
 
 double cpu_ms() { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-// The two-filter (Rauch-Tung-Striebel) smoother over one hypothesis's history, frames up to
+// The Rauch-Tung-Striebel smoother over one hypothesis's history, frames up to
 // `last`: x_s(j) = x_f(j) + C (x_s(j+1) - x_p(j+1)), C = P_f(j) F^T P_p(j+1)^-1,
 // P_s(j) = P_f(j) + C (P_s(j+1) - P_p(j+1)) C^T, F the motion's Jacobian at x_f(j).
 std::vector<std::pair<int, PoseBelief>> smoothed(const SonarLog& log, const std::vector<Step>& history, int last) {
@@ -243,13 +243,13 @@ class Tracker {
     }
   }
 
-  // The locked hypothesis of the stretch ending at frame `end`, tracked back before its birth
-  // from its smoothed belief there, as far as it explains the returns.
-  std::vector<std::pair<int, PoseBelief>> back_from(PoseBelief belief, int born) {
+  // A locked hypothesis tracked back from its smoothed belief at frame `from` (where its lock
+  // starts), as far as its returns fit as the right place's would.
+  std::vector<std::pair<int, PoseBelief>> back_from(PoseBelief belief, int from) {
     std::vector<std::pair<int, PoseBelief>> out;
     RecentFit fit;
     std::vector<double> ranges;
-    for (int j = born - 1; j >= first_; --j) {
+    for (int j = from - 1; j >= first_; --j) {
       const PoseBelief prior = predict(belief, odometry_step(log_, j + 1, j), config_.odometry);
       const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
       ++stats_.updates;

@@ -7,15 +7,16 @@
 //       h.score += update(h, returns of k).log_likelihood     //   match, score, refine
 //     merge(hypotheses); prune(hypotheses)                    // agreeing ones merge; weak and
 //                                                             //   inconsistent ones go
-//     if not locked and (the best explains too little, or W frames since the last search):
+//     if not locked and (the best explains too little, or W frames since the last search),
+//     or locked and the best fits less than the right place would (at most once a window):
 //       hypotheses += segment_relocation(frames k-W+1..k)     // the search: pipeline/segment_relocation.h
 //     status k = locked     if the best leads every rival by lock_margin and explains its frames
 //                ambiguous  if hypotheses remain
 //                lost       otherwise
-//   smooth: from every stretch of locked frames, the locked hypothesis is tracked back along
-//   the odometry (the same update, frames in reverse) as far as it explains the returns; each
-//   frame takes the forward and backward estimates fused (a two-filter smoother), locked where
-//   all the locks that reach it agree, ambiguous where they do not.
+//   smooth: every stretch of locked frames takes its hypothesis's RTS-smoothed history, and
+//   before the stretch the hypothesis is tracked back from the lock along the odometry (the same
+//   update, frames in reverse) as far as its returns fit as the right place's would; a frame is
+//   locked where all the locks that reach it agree, ambiguous where they do not.
 //
 // A hypothesis's score is its log-likelihood (the beam model of relocation/tracking.h) summed
 // over the frames it was carried through; one born later starts birth_penalty below the best,
@@ -56,8 +57,8 @@ struct TrackConfig {
   // A locked hypothesis whose last fit_frames frames explain their returns this many standard
   // deviations less than the beam model expects of the right place (FrameUpdate::expected_fit)
   // calls for a search (at most one per window): a rival found there ends a lock that has slid.
-  // At the true poses of the real logs 1-5 % of 6-frame windows fall 2 deviations short, and a
-  // locked hypothesis that has slid 0.5 m / 10 deg on CSAIL 1-4 (docs/track.md).
+  // At the true poses of the real logs 0-5 % of 6-frame windows fall 2 deviations short (a false
+  // alarm costs one search), and a lock that has slid 0.5 m / 10 deg on CSAIL 1-4 (docs/track.md).
   double search_shortfall = 2.0;
   // A frame is locked only where its pose is this sure (1-sigma of position along its worst
   // axis, m; of heading, rad): three of them inside the bound past which a lock is false

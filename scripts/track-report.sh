@@ -75,29 +75,47 @@ $later
 - **Merge, prune**: hypotheses closer than 0.5 m / 0.15 rad merge (the better keeps its history); those 25 nats
   behind the best, or whose last 6 frames explain 16 nats less than "all clutter" would, are dropped; 24 at most.
 - **Search again** while not locked, from segments that do not overlap (every W frames), or at once when the best
-  hypothesis stops explaining the returns.
+  hypothesis stops explaining the returns. While locked, a search runs (at most one a window) when the locked
+  hypothesis's last 6 frames fit their returns 2 standard deviations less than the beam model expects of the right
+  place: each sensor whose cone holds a target is expected to hear it with the type's detection probability, which
+  gives the expected log-likelihood over "all clutter" and its variance (\`FrameUpdate::expected_fit\`). At the true
+  poses of the real logs, matched with the same model, 0 % (CSAIL), 0.2 % (Intel) and 5 % (Infinite Corridor) of
+  6-frame windows fall 2 deviations short, the worst 0.1, 2.3 and 3.9; a lock that has slid 0.5 m / 10 deg on CSAIL
+  falls 1-4 short. A false alarm costs one search, not the lock. A
+  search that finds the right place there gives the lock a rival that out-explains it, and the lock ends. The "all
+  clutter" test alone cannot see this: a slid hypothesis still matches one or two returns a frame and stays level with
+  "nowhere".
 - **Lock** when the best hypothesis leads every rival by 12 nats (it holds down to 6), explains its last frames
   (6 frames not 8 nats below "all clutter": at the true poses of the real logs one 6-frame window in 1941 falls below
   -6.5) and a second, independent search has found it again. A hypothesis born later starts 6 nats below the best.
 - **Smoothing, offline**: every stretch locked by one hypothesis gives that hypothesis's Rauch-Tung-Striebel smoothed
-  history, and before its birth the hypothesis is tracked back along the odometry (the same update, frames in reverse)
-  as far as it explains the returns. A frame reached by several locks is locked only where they agree; a hypothesis's
+  history over the stretch, and before the stretch the hypothesis is tracked back along the odometry from its smoothed
+  belief at the lock (the same update, frames in reverse) as far as its returns fit as the right place's would (the
+  search test above, and "all clutter"). Its own estimates from before the lock are not used: they were made from a
+  seed's wide prior (0.5 m, 5.7 deg), whose gate admits wrong matches that a later update cannot undo (on the CSAIL
+  later visit a seed 0.06 m / 0.8 deg from the truth was pulled 9 deg off by its first frame, and its smoothed history
+  then locked 11 frames falsely). A frame reached by several locks is locked only where they agree; a hypothesis's
   own history outranks a back-tracked estimate. Forward-backward over one winning hypothesis was chosen over Viterbi
   over the hypothesis graph: the hypotheses that lose are dropped for good reason (they explain less), and the
   winner's own track, smoothed, is the most accurate pose the data give.
 
 ## Where it fails, and why (measured)
 
-- On the real Infinite Corridor the locked hypothesis's heading can drift 5-9 deg while it is carried through open
-  stretches with few returns (10 front sonars, 3.4 returns a frame), and the covariance says 1-2 deg: its position then
-  slides sideways until the returns stop fitting and the lock ends. Those frames come out \`ambiguous\` (coverage below
-  95 %), and a few stay locked too long (the false locks above).
-- On a later visit the map covers only what the first half saw and its features are fewer: the stretches the first
-  half never saw mostly come out \`ambiguous\`, but on CSAIL and Intel a hypothesis slid along look-alike walls stays
-  locked (the false locks above): the sure-pose test (3 sigma inside 1 m / 10 deg) trusts a covariance that the
-  matches keep small.
-  Tried and measured worse (more false locks): without the bearing term; each target once per frame with Huber
-  weights; map sigma 0.08 m; searching again every 20 frames while locked (and 100 s of CPU).
+- **Near misses that stay locked.** Every false lock left is within 1.01 m and 11.6 deg of the truth: the right place
+  with a biased estimate. The covariance is too small there: over the locked frames of the three real drives, the
+  position error in units of its reported sigma has a median of 1.5-2.0 and a 99th percentile of 8-19 (a consistent
+  estimate: 1.15 and 2.8), the heading's 0.9-1.0 and 4.4-6.6 (0.67 and 2.6). The update counts every return as
+  independent, but returns from one wall share that wall's map error, frame after frame. A bias of the map (extracted
+  from half the scans on a later visit) becomes a bias of the pose with a confident covariance.
+- **Coverage.** Frames over ground the map does not explain, and stretches where a slid lock was ended, come out
+  \`ambiguous\` until the next search finds the place again: on the real Infinite Corridor 10 front sonars give 3.4
+  returns a frame, and the search needs its segment of 10 frames. On the later visits the stretches the first half never
+  saw are \`ambiguous\` as they should be, but so are stretches it did see where the map's features are few.
+- **CPU.** The searches a shortfall calls for while locked cost more than the tracking (Intel: 2 searches and 0.2 s
+  without them, 9 and 5 s with them); all drives stay within the 60 s target.
+- Tried and measured worse (more false locks): without the bearing term (before and after the shortfall test: Infinite
+  Corridor 31 false frames); each target once per frame with Huber weights; map sigma 0.08 m; searching again every 20
+  frames while locked (and 100 s of CPU).
 - MCL over the whole drive, side by side in the same run, is not built yet.
 DOC
 echo "docs/track.md written"
