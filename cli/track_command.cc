@@ -1,9 +1,12 @@
 // echoloc track: a whole log relocated, one JSON line per frame (../FORMATS.md, Track), and
-// echoloc evaluate --track: the tracked drive scored against the log's truth.
+// echoloc evaluate --track: the tracked drive scored against the log's truth, and with --method
+// mcl|both Monte Carlo localization over the same drive by the same yardstick.
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <iomanip>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,8 +15,11 @@
 
 #include "cli/command.h"
 #include "cli/config_file.h"
+#include "cli/defaults.h"
+#include "cli/mcl_options.h"
 #include "cli/options.h"
 #include "cli/progress.h"
+#include "evaluation/mcl_track.h"
 #include "evaluation/track_score.h"
 #include "geometry/errors.h"
 #include "maps/feature_map.h"
@@ -44,6 +50,17 @@ class TrackOptions {
   TrackConfig c_;
 };
 
+// --frames A:B, or the whole log.
+FrameRange frames_of(const po::variables_map& vm, const SonarLog& log) {
+  const int last = static_cast<int>(log.frames.size()) - 1;
+  if (!vm.count("frames")) return {0, last};
+  const FrameRange r = parse_frames(vm["frames"].as<std::string>());
+  if (r.last > last)
+    throw UsageError("--frames " + vm["frames"].as<std::string>() + " exceeds the log's " + std::to_string(last + 1) +
+                     " frames");
+  return r;
+}
+
 struct Tracked {
   FeatureMap map;
   SonarLog log;
@@ -58,15 +75,7 @@ Tracked run_track(const po::variables_map& vm, const RelocationOptions& ro, cons
   t.map = read_map(required(vm, "map"));
   t.log = read_log(log_path);
   if (t.log.frames.empty()) throw InputError(log_path + ": the log has no frames");
-  int first = 0, last = static_cast<int>(t.log.frames.size()) - 1;
-  if (vm.count("frames")) {
-    const FrameRange r = parse_frames(vm["frames"].as<std::string>());
-    if (r.last > last)
-      throw UsageError("--frames " + vm["frames"].as<std::string>() + " exceeds the log's " + std::to_string(last + 1) +
-                       " frames");
-    first = r.first;
-    last = r.last;
-  }
+  const auto [first, last] = frames_of(vm, t.log);
   const RelocationConfig rc = ro.config(vm, t.log);
   const SegmentRelocator relocator(t.map, rc, ro.segment());
   TrackConfig tc = to.config();
@@ -130,39 +139,81 @@ int track_command(const std::vector<std::string>& args, Context& ctx) {
   return 0;
 }
 
+namespace {
+
+// MCL over the same frames, read as a tracked drive (evaluation/mcl_track.h).
+Tracked run_mcl_track(const po::variables_map& vm, const MclOptions& mo) {
+  Tracked t;
+  t.map = read_map(required(vm, "map"));
+  t.log = read_log(required(vm, "log"));
+  if (t.log.frames.empty()) throw InputError(required(vm, "log") + ": the log has no frames");
+  const FrameRange r = frames_of(vm, t.log);
+  const std::clock_t c0 = std::clock();
+  const MonteCarloLocalizer mcl(t.map, mo.config(vm, t.log));
+  t.result = track_with_mcl(mcl, t.log, r.first, r.last);
+  t.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return t;
+}
+
+TrackScore scored(const Tracked& t, const po::variables_map& vm) {
+  try {
+    return score_track(t.result, t.log, t.cpu_ms);
+  } catch (const InputError& e) {
+    throw InputError(required(vm, "log") + ": " + e.what());
+  }
+}
+
+}  // namespace
+
 int evaluate_track(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
   TrackOptions to;
+  MclOptions mo;
   po::options_description desc("echoloc evaluate --track");
   // clang-format off
   desc.add_options()("map", po::value<std::string>(), "feature map (echoloc-map/1)")
       ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
       ("track", po::bool_switch(), "score a tracked drive (echoloc track) instead of segments")
-      ("json", po::bool_switch(), "print the figures as JSON instead of a table");
+      ("json", po::bool_switch(), "print the figures as JSON instead of a table")
+      ("method", defaulted(std::string("search")),
+       "search (the tracker, seeded by Algorithm 1), mcl (Monte Carlo localization over the whole drive) or both");
   // clang-format on
   desc.add(to.describe());
   desc.add(progress_options());
   desc.add(ro.describe());
-  desc.add(config_option({"relocation"}));
+  desc.add(mo.describe());
+  desc.add(config_option({"relocation", "mcl"}));
   po::variables_map vm;
-  if (!parse("echoloc evaluate --track --map M --log L [--frames A:B] [--json] [options]", desc, args, vm, ctx))
+  if (!parse("echoloc evaluate --track --map M --log L [--frames A:B] [--json] [--method search|mcl|both] [options]",
+             desc, args, vm, ctx))
     return 0;
-  const Tracked t = run_track(vm, ro, to, ctx, "evaluate --track");
-  const TrackScore s = [&] {
-    try {
-      return score_track(t.result, t.log, t.cpu_ms);
-    } catch (const InputError& e) {
-      throw InputError(required(vm, "log") + ": " + e.what());
-    }
-  }();
+  const std::string method = vm["method"].as<std::string>();
+  if (method != "search" && method != "mcl" && method != "both")
+    throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  const std::string title = required(vm, "map") + " / " + required(vm, "log");
+  std::optional<TrackScore> tracker, filter;
+  if (method != "mcl") tracker = scored(run_track(vm, ro, to, ctx, "evaluate --track"), vm);
+  if (method != "search") filter = scored(run_mcl_track(vm, mo), vm);
   if (vm["json"].as<bool>()) {
-    nlohmann::json j = track_json(s);
+    const auto labelled = [&](const TrackScore& s, const char* name) {
+      nlohmann::json j = track_json(s);
+      j["method"] = name;
+      return j;
+    };
+    nlohmann::json j = method == "both" ? nlohmann::json{{"method", "both"}, {"track", labelled(*tracker, "track")},
+                                                         {"mcl", labelled(*filter, "mcl")}}
+                                        : labelled(tracker ? *tracker : *filter, tracker ? "track" : "mcl");
+    if (method == "both")
+      j["cpu_ratio"] = tracker->cpu_ms > 0 ? nlohmann::json(filter->cpu_ms / tracker->cpu_ms) : nlohmann::json(nullptr);
     j["map"] = required(vm, "map");
     j["log"] = required(vm, "log");
-    j["method"] = "track";
     ctx.out << j.dump() << "\n";
   } else {
-    ctx.out << track_table(required(vm, "map") + " / " + required(vm, "log") + "  (whole drive, tracked)", s);
+    if (tracker) ctx.out << track_table(title + "  (whole drive, tracked)", *tracker);
+    if (tracker && filter) ctx.out << "\n";
+    if (filter) ctx.out << track_table(title + "  (whole drive, Monte Carlo localization)", *filter);
+    if (tracker && filter && tracker->cpu_ms > 0)
+      ctx.out << "MCL / tracker CPU: " << std::setprecision(3) << filter->cpu_ms / tracker->cpu_ms << "x\n";
   }
   if (!ctx.out.flush()) throw InputError("-: write failed");
   return 0;

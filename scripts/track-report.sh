@@ -1,36 +1,41 @@
 #!/usr/bin/env bash
 # Regenerates docs/track.md: `echoloc evaluate --track` over every shipped drive, simulated and
 # real, and the later visit (the map extracted from the first half of a real drive's laser
-# scans, the second half tracked). Needs a built tree (scripts/setup.sh); ~5 minutes on 2 cores.
+# scans, the second half tracked), each also by Monte Carlo localization (--method both). Needs a
+# built tree (scripts/setup.sh); ~10 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${ECHOLOC:-build/bin/echoloc}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-row() {  # label map log [extra args]: one table row from evaluate --track --json
+row() {  # label map log [extra args]: one table row from evaluate --track --json; MCL's row on fd 3
   local label=$1 map=$2 log=$3
   shift 3
-  "$bin" evaluate --track --map "$map" --log "$log" --threads 1 --quiet --json "$@" | python3 -c '
-import json, sys
+  "$bin" evaluate --track --method both --map "$map" --log "$log" --threads 1 --quiet --json "$@" | python3 -c '
+import json, os, sys
 j = json.loads(sys.stdin.read())
 pct = lambda v: "%.1f %%" % (100 * v)
-print("| %s | %d | %s | %s | %s | %d | %.1f m (online %.1f m) | %.2f s |" % (sys.argv[1], j["frames"], pct(j["coverage"]),
-      pct(j["within_0.10m_5deg"]), pct(j["within_0.25m_10deg"]), j["false_locks"], j["metres_before_lock"],
-      j["metres_before_online_lock"], j["cpu_ms"] / 1000))' "$label"
+def line(r):
+    return "| %s | %d | %s | %s | %s | %d | %.1f m (online %.1f m) | %.2f s |" % (sys.argv[1], r["frames"],
+        pct(r["coverage"]), pct(r["within_0.10m_5deg"]), pct(r["within_0.25m_10deg"]), r["false_locks"],
+        r["metres_before_lock"], r["metres_before_online_lock"], r["cpu_ms"] / 1000)
+print(line(j["track"]))
+with os.fdopen(3, "w") as mcl:
+    print(line(j["mcl"]) + " %.2fx |" % (j["mcl"]["cpu_ms"] / j["track"]["cpu_ms"]), file=mcl)' "$label"
 }
 header='| drive | frames | coverage | locked within 0.10 m / 5 deg | within 0.25 m / 10 deg | false locks | first lock after | CPU |
 | --- | --- | --- | --- | --- | --- | --- | --- |'
 sim=$(for env in building1 building5 museum lobby7 infinite_corridor; do
-  row "$env (simulated)" maps/environments/$env.json data/datasets/$env-drive.json; done)
+  row "$env (simulated)" maps/environments/$env.json data/datasets/$env-drive.json 3>> "$tmp/mcl.md"; done)
 real=$(for name in infinite_corridor csail intel; do
-  row "$name (real)" maps/real/${name}_real.json data/real/$name-sonar.json; done)
+  row "$name (real)" maps/real/${name}_real.json data/real/$name-sonar.json 3>> "$tmp/mcl.md"; done)
 later=$(for pair in infinite-corridor:infinite_corridor csail:csail intel:intel; do
   raw=${pair%%:*} name=${pair##*:}
   frames=$(python3 -c "import json; print(len(json.load(open('data/real/$name-sonar.json'))['frames']))")
   half=$((frames / 2))
   "$bin" map extract --carmen data/real/raw/$raw-corrected.log.gz --last $((half - 1)) --out "$tmp/$name.json" > /dev/null
   row "$name: frames $half-$((frames - 1)) on the map of 0-$((half - 1))" "$tmp/$name.json" data/real/$name-sonar.json \
-      --frames $half:$((frames - 1)); done)
+      --frames $half:$((frames - 1)) 3>> "$tmp/mcl.md"; done)
 cat > docs/track.md <<DOC
 # Whole-drive tracking (\`echoloc track\`)
 
@@ -54,6 +59,18 @@ $real
 
 $header
 $later
+
+## Against Monte Carlo localization over the same drives
+
+\`echoloc evaluate --track --method both\` (the rows above come from the same runs): MCL (baselines/mcl/, 10000
+particles from a uniform prior, the search's sonar model) over the whole drive, its pose at each frame its heaviest
+cluster, locked where more than half of the weight lies within 1 m / 10 deg of it with a spread inside the tracker's
+sure-pose bound (evaluation/mcl_track.h). It has no smoothing: its first lock is its online one. The last column is
+MCL's CPU over the tracker's.
+
+| drive | frames | coverage | locked within 0.10 m / 5 deg | within 0.25 m / 10 deg | false locks | first lock after | CPU | MCL / tracker CPU |
+| --- | --- | --- | --- | --- | --- | --- | --- | --- |
+$(cat "$tmp/mcl.md")
 
 ## The method (pipeline/track.h, relocation/tracking.h)
 
@@ -116,6 +133,5 @@ $later
 - Tried and measured worse (more false locks): without the bearing term (before and after the shortfall test: Infinite
   Corridor 31 false frames); each target once per frame with Huber weights; map sigma 0.08 m; searching again every 20
   frames while locked (and 100 s of CPU).
-- MCL over the whole drive, side by side in the same run, is not built yet.
 DOC
 echo "docs/track.md written"

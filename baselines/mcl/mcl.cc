@@ -17,7 +17,7 @@ namespace {
 constexpr double kNever = -std::numeric_limits<double>::infinity();
 
 // log prod_i p(z_i | z*_i(x)) for the robot at x (Eq. 6.12 over the ring); -inf off free space.
-double log_likelihood(const MclMap& map, const BeamModel& beam, std::span<const Pose2> sensors,
+double log_likelihood(const MclMap& map, const MclBeamModel& beam, std::span<const Pose2> sensors,
                       std::span<const std::optional<double>> z, const Pose2& x) {
   if (!map.free(x.translation())) return kNever;
   const double c = std::cos(x.theta), s = std::sin(x.theta);
@@ -36,7 +36,7 @@ double log_likelihood(const MclMap& map, const BeamModel& beam, std::span<const 
 
 // Adds each particle's log-likelihood for frame `z` to its log-weight, on `threads` threads
 // (disjoint slices: the result does not depend on the thread count).
-void weigh(const MclMap& map, const BeamModel& beam, std::span<const Pose2> sensors,
+void weigh(const MclMap& map, const MclBeamModel& beam, std::span<const Pose2> sensors,
            std::span<const std::optional<double>> z, std::span<const Pose2> particles, double exponent,
            std::vector<double>& log_w, int threads) {
   auto slice = [&](std::size_t lo, std::size_t hi) {
@@ -97,7 +97,7 @@ std::vector<Pose2> kld_sample(const std::vector<Pose2>& particles, const std::ve
 
 }  // namespace
 
-BeamModel MclConfig::beam_model() const {
+MclBeamModel MclConfig::beam_model() const {
   return {.z_hit = z_hit,
           .z_short = z_short,
           .z_max = z_max,
@@ -146,7 +146,8 @@ void MclConfig::validate() const {
 MonteCarloLocalizer::MonteCarloLocalizer(const FeatureMap& map, const MclConfig& config)
     : config_((config.validate(), config)), map_(map, config.map_config()) {}
 
-MclResult MonteCarloLocalizer::localize(const SonarLog& log, int first, int last) const {
+MclResult MonteCarloLocalizer::localize(const SonarLog& log, int first, int last,
+                                        const MclFrameObserver& observer) const {
   const int frames = static_cast<int>(log.frames.size());
   if (first < 0 || first > last || last >= frames)
     throw InputError("frames " + std::to_string(first) + ":" + std::to_string(last) + " out of range: log has " +
@@ -157,7 +158,7 @@ MclResult MonteCarloLocalizer::localize(const SonarLog& log, int first, int last
                        " m from the robot centre, beyond the expected-range table's reach of " +
                        std::to_string(map_.config().sensor_reach) + " m");
   const MclConfig& c = config_;
-  const BeamModel beam = c.beam_model();
+  const MclBeamModel beam = c.beam_model();
   std::seed_seq seeds{static_cast<std::uint32_t>(c.seed), static_cast<std::uint32_t>(c.seed >> 32),
                       static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)};
   std::mt19937_64 rng(seeds);  // one stream per seed and segment
@@ -199,6 +200,7 @@ MclResult MonteCarloLocalizer::localize(const SonarLog& log, int first, int last
       w = normalised(log_w);
       if (std::all_of(w.begin(), w.end(), [](double v) { return v == 0.0; })) w.assign(x.size(), 1.0 / x.size());
     }
+    if (observer) observer(k, x, w);
     double sum_sq = 0.0;
     for (double v : w) sum_sq += v * v;
     if (!c.kld && k < last && 1.0 / sum_sq < c.resample_threshold * x.size()) {

@@ -23,6 +23,7 @@
 // AMCL's pf_cluster_stats), reported at its mean pose with its share of the particles.
 // Deterministic for a given seed and segment, whatever the number of threads.
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <span>
 
@@ -71,7 +72,7 @@ struct MclConfig {
   std::uint64_t seed = 1;            // with the segment's first and last frames: one stream each
   int threads = 1;                   // weighting threads
 
-  BeamModel beam_model() const;
+  MclBeamModel beam_model() const;
   MclMapConfig map_config() const;
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;
@@ -83,6 +84,10 @@ struct MclResult {
   int resamplings = 0;
 };
 
+// Called after each frame's weighting with the particle set and its normalised weights (before
+// any resampling): what the filter believes at that frame.
+using MclFrameObserver = std::function<void(int frame, std::span<const Pose2> particles, std::span<const double> weights)>;
+
 // Holds the map's precomputed table; localize() is const and thread-safe.
 class MonteCarloLocalizer {
  public:
@@ -91,8 +96,9 @@ class MonteCarloLocalizer {
 
   // Runs the filter over frames first..last of the log with its sensor ring. Throws InputError
   // for a bad frame range, a frame whose ranges do not match the sensors, or a sensor farther
-  // from the robot centre than the table's sensor_reach (0.5 m).
-  MclResult localize(const SonarLog& log, int first, int last) const;
+  // from the robot centre than the table's sensor_reach (0.5 m). The observer, if any, sees every
+  // frame; it does not change the result.
+  MclResult localize(const SonarLog& log, int first, int last, const MclFrameObserver& observer = {}) const;
 
   const MclMap& map() const { return map_; }
   const MclConfig& config() const { return config_; }

@@ -42,7 +42,7 @@ Pose2 sample_motion_model_odometry(const Pose2& pose, const OdometryIncrement& u
           wrap_angle(pose.theta + rot1 + rot2)};
 }
 
-double beam_likelihood(std::optional<double> z, std::optional<double> expected, const BeamModel& m) {
+double beam_likelihood(std::optional<double> z, std::optional<double> expected, const MclBeamModel& m) {
   const double span = m.max_range - m.min_range;
   if (expected && *expected >= m.max_range) expected.reset();
   const double sigma = expected ? m.sigma_hit + m.sigma_hit_per_metre * *expected : 0.0;

@@ -46,7 +46,7 @@ Pose2 sample_motion_model_odometry(const Pose2& pose, const OdometryIncrement& u
 
 // Eq. 6.12, with the mixture weights summing to 1 and ranges in [min_range, max_range]; a
 // return at or beyond max_range, or none, is "no echo".
-struct BeamModel {
+struct MclBeamModel {
   double z_hit = 0.75, z_short = 0.05, z_max = 0.05, z_rand = 0.15;
   double sigma_hit = 0.05;            // metres: hit sigma at zero range ...
   double sigma_hit_per_metre = 0.01;  // ... growing with the expected range (Polaroid: ~1 %)
@@ -60,7 +60,7 @@ struct BeamModel {
 // a Gaussian hit beyond max_range is heard as no echo as well, so the density over
 // [min_range, max_range] plus the no-echo probability is 1 (up to the Gaussian's tail below
 // min_range).
-double beam_likelihood(std::optional<double> z, std::optional<double> expected, const BeamModel& model);
+double beam_likelihood(std::optional<double> z, std::optional<double> expected, const MclBeamModel& model);
 
 // Table 4.4: `count` indices drawn from the weights (any non-negative scale, not all zero) with
 // one uniform number: index i comes floor or ceil of count * w_i / sum(w) times.

@@ -80,7 +80,7 @@ TEST(MclMotionModel, SampleMomentsMatchTheIncrementAndTheAlphas) {
 }
 
 TEST(MclBeamModel, IntegratesToOneAndPeaksAtTheExpectedRange) {
-  BeamModel m;
+  MclBeamModel m;
   m.min_range = 0.15;
   m.max_range = 10.0;
   for (std::optional<double> expected :
