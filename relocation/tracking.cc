@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -240,15 +241,27 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
     Eigen::Matrix3d A = info_prior;
     Eigen::Vector3d g = info_prior * -minus(x, predicted.pose);
     int used = 0;
+    struct Shared {
+      Eigen::Vector3d a = Eigen::Vector3d::Zero();
+      double b = 0, c = 0;
+    };
+    std::map<int, Shared> shared;
     for (std::size_t i = 0; i < frame.sensors.size(); ++i) {
       const double z = frame.ranges[i];
       if (!echo_in_limits(z, model)) continue;
       audible(scene, x, frame.sensors[i], model, widen, std::min(model.max_range, z + 1.0), near, heard);
       const Heard* best = best_gated(heard, cov, z, model).heard;
       if (!best) continue;
-      const double w = 1.0 / sigma2(model, z);
+      // The return's own noise (at least 0.1 mm: a noise-free model's returns still share the
+      // map's error, below).
+      const double sr = std::max(model.range_sigma + model.range_sigma_per_metre * z, 1e-4);
+      const double w = 1.0 / (sr * sr);
       A += best->H.transpose() * best->H * w;
       g += best->H.transpose() * (z - best->range) * w;
+      Shared& t = shared[best->target];
+      t.a += w * best->H.transpose();
+      t.b += w * (z - best->range);
+      t.c += w;
       // The bearing: the sensor heard the target somewhere in its cone, uniformly, so its axis
       // points at it with the spread of a uniform variable over the cone (the thesis's mean
       // bearing, relocation/refine.h): sigma_b = cone / sqrt(12).
@@ -256,6 +269,14 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
       A += best->Hb.transpose() * best->Hb * wb;
       g -= best->Hb.transpose() * best->off * wb;
       ++used;
+    }
+    // Returns from one target share its map error: R = diag(sigma_i^2) + sigma_m^2 1 1^T, whose
+    // inverse (Sherman-Morrison) takes sigma_m^2 / (1 + sigma_m^2 sum w) a a^T back per target.
+    const double m2 = model.map_sigma * model.map_sigma;
+    for (const auto& [target, t] : shared) {
+      const double k = m2 / (1.0 + m2 * t.c);
+      A -= k * t.a * t.a.transpose();
+      g -= k * t.a * t.b;
     }
     const Eigen::Matrix3d next = A.inverse();
     const Eigen::Vector3d step = next * g;

@@ -14,7 +14,11 @@
 // a chi-square gate from the noise model rather than a fixed r_e), and the pose is refined by
 // least squares against the prediction (step 4 with the odometry as a prior: an iterated
 // extended Kalman update, the matches redone at the refined pose):
-//   x = argmin (x - x_k)^T P_k^-1 (x - x_k) + sum nu_i(x)^2 / sigma_i^2.
+//   x = argmin (x - x_k)^T P_k^-1 (x - x_k) + sum_targets nu_t(x)^T R_t^-1 nu_t(x),
+//   R_t = diag(sigma(z_i)^2) + sigma_m^2 1 1^T over the returns i matched to target t: they
+//   share that target's map error sigma_m, so a wall heard by four sonars is not four times as
+//   sure of its own position (without this, on a later visit's map the pose takes the map's
+//   bias with a confident covariance: docs/track.md).
 // The frame's likelihood under the hypothesis is the beam model's (Thrun et al., Probabilistic
 // Robotics, 6.3), evaluated at the predicted pose: a matched return is a hit, N(nu; 0, S)
 // times the target type's detection probability, or clutter; a return that is not matched is

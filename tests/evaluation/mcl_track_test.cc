@@ -56,8 +56,9 @@ TEST_P(MclTrackDrives, LocksOnTheTruthAndNowhereElse) {
   EXPECT_EQ(s.first_lock, r.stats.online_first_lock) << "no smoothing: the online lock is the answer's";
   EXPECT_EQ(s.false_locks, 0);
   EXPECT_GT(s.within_loose, 0.9);
-  for (const TrackFrame& f : r.frames)
+  for (const TrackFrame& f : r.frames) {
     if (f.status == TrackStatus::Locked) EXPECT_TRUE(f.sigma.has_value()) << "frame " << f.frame;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, MclTrackDrives, ::testing::Values(21u, 22u, 23u));
