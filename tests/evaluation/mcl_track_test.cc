@@ -57,7 +57,9 @@ TEST_P(MclTrackDrives, LocksOnTheTruthAndNowhereElse) {
   EXPECT_EQ(s.false_locks, 0);
   EXPECT_GT(s.within_loose, 0.9);
   for (const TrackFrame& f : r.frames) {
-    if (f.status == TrackStatus::Locked) EXPECT_TRUE(f.sigma.has_value()) << "frame " << f.frame;
+    if (f.status == TrackStatus::Locked) {
+      EXPECT_TRUE(f.sigma.has_value()) << "frame " << f.frame;
+    }
   }
 }
 
