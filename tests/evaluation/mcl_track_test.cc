@@ -5,30 +5,19 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "data/rings.h"
-#include "data/simulator.h"
-#include "data/trajectory.h"
 #include "evaluation/track_score.h"
 #include "support/scenes.h"
 
 namespace echoloc {
 namespace {
 
-using V = Eigen::Vector2d;
+using testing::l_room_drive;
 
-// A seeded drive through the L-shaped room (a pillar and a display case make it asymmetric).
-SonarLog l_room_drive(unsigned seed) {
-  const std::vector<V> waypoints{V(1.0, 1.0), V(4.5, 1.0), V(4.5, 3.2), V(2.0, 3.2), V(2.0, 6.0)};
-  std::mt19937_64 rng(seed);
-  return simulate_trajectory(make_scene(testing::l_room().map), ring_b21(), drive_path(waypoints), SimulatorConfig{},
-                             OdometryConfig{}, rng);
-}
-
+// The filter as the baseline's own tests run it (tests/baselines/mcl/mcl_test.cc).
 MclConfig config_for(const SonarLog& log) {
   MclConfig c;
   c.particles = 20000;

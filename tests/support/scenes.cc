@@ -3,6 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "data/rings.h"
+#include "data/simulator.h"
+#include "data/trajectory.h"
 #include "maps/derive.h"
 #include "maps/free_space.h"
 
@@ -133,6 +136,13 @@ Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance
     const double theta = (2.0 * unit(rng) - 1.0) * std::numbers::pi;
     if (is_free(scene.map, p, clearance)) return {p.x(), p.y(), theta};
   }
+}
+
+SonarLog l_room_drive(unsigned seed) {
+  const std::vector<V> waypoints{V(1.0, 1.0), V(4.5, 1.0), V(4.5, 3.2), V(2.0, 3.2), V(2.0, 6.0)};
+  std::mt19937_64 rng(seed);
+  return simulate_trajectory(make_scene(l_room().map), ring_b21(), drive_path(waypoints), SimulatorConfig{},
+                             OdometryConfig{}, rng);
 }
 
 }  // namespace echoloc::testing

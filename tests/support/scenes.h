@@ -1,11 +1,12 @@
 #pragma once
 // Small maps for tests and benchmarks, built from wall polygons with corners and edges derived
-// (maps/derive.h), and seeded random poses in their free space.
+// (maps/derive.h), seeded random poses in their free space, and a seeded drive.
 #include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "data/sonar_log.h"
 #include "geometry/pose2.h"
 #include "maps/feature_map.h"
 
@@ -29,6 +30,10 @@ TestScene gallery();
 // door `door` wide at a seeded random place (so no two rooms look alike). About 24 features
 // per room (a cross of walls at each inner junction): 2 x 2 rooms ~50, 15 x 15 ~5000.
 TestScene room_grid(int nx, int ny, double room = 4.0, double door = 1.0, double wall = 0.15, unsigned seed = 3);
+
+// A seeded drive through l_room() (its waypoints past the pillar and the display case) with the
+// ideal simulator (data/simulator.h) and drifting odometry (data/odometry.h's defaults).
+SonarLog l_room_drive(unsigned seed = 21);
 
 // A uniformly drawn pose in the free space, at least `clearance` from every wall and obstacle.
 Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance = 0.45);

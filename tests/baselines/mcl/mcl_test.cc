@@ -202,15 +202,7 @@ TEST(MclMap, OpenWallsLeaveTheCellsClearOfThemFree) {
   EXPECT_FALSE(table.expected_range(Pose2{3.0, 1.0, 0.0}).has_value());  // along the walls: no echo
 }
 
-// A drive through the L-shaped room (asymmetric: a pillar and a display case) with the ideal
-// simulator and drifting odometry.
-SonarLog l_room_drive() {
-  const testing::TestScene scene = testing::l_room();
-  const std::vector<V> waypoints{V(1.0, 1.0), V(4.5, 1.0), V(4.5, 3.2), V(2.0, 3.2), V(2.0, 6.0)};
-  const Trajectory truth = drive_path(waypoints);
-  std::mt19937_64 rng(21);
-  return simulate_trajectory(make_scene(scene.map), ring_b21(), truth, SimulatorConfig{}, OdometryConfig{}, rng);
-}
+using testing::l_room_drive;
 
 MclConfig drive_config(const SonarLog& log) {
   MclConfig c;
