@@ -56,8 +56,8 @@ struct KnownScene {
   RelocationResult result;
   RenderInput in;
   KnownScene() {
-    result.solutions.push_back({*log.frames[0].truth, 2, 0.01, 1, {{0, 1, 0.0}, {1, 2, 0.0}}});
-    result.solutions.push_back({{3.0, 2.0, std::numbers::pi}, 2, 0.02, 1, {}});
+    result.solutions.push_back({*log.frames[0].truth, 2, 0.01, 1, {{0, 1, 0.0}, {1, 2, 0.0}}, {}});
+    result.solutions.push_back({{3.0, 2.0, std::numbers::pi}, 2, 0.02, 1, {}, {}});
     in.map = &map;
     in.observations = obs;
     in.result = &result;
@@ -160,7 +160,7 @@ TEST(Render, LocalMapIsDrawnAtItsPose) {
 TEST(Render, LargeMapsKeepMarksReadable) {
   const testing::TestScene corridor = testing::corridor(250.0);
   RelocationResult result;
-  result.solutions.push_back({{20.0, 1.1, 0.0}, 6, 0.02, 1, {}});
+  result.solutions.push_back({{20.0, 1.1, 0.0}, 6, 0.02, 1, {}, {}});
   RenderInput in;
   in.map = &corridor.map;
   in.result = &result;
