@@ -36,6 +36,9 @@ later=$(for pair in infinite-corridor:infinite_corridor csail:csail intel:intel;
   "$bin" map extract --carmen data/real/raw/$raw-corrected.log.gz --last $((half - 1)) --out "$tmp/$name.json" > /dev/null
   row "$name: frames $half-$((frames - 1)) on the map of 0-$((half - 1))" "$tmp/$name.json" data/real/$name-sonar.json \
       --frames $half:$((frames - 1)) 3>> "$tmp/mcl.md"; done)
+# The README's picture: the real Infinite Corridor tracked.
+"$bin" track --map maps/real/infinite_corridor_real.json --log data/real/infinite_corridor-sonar.json --quiet \
+    --out "$tmp/corridor.jsonl" --svg docs/track-infinite_corridor.svg
 cat > docs/track.md <<DOC
 # Whole-drive tracking (\`echoloc track\`)
 
@@ -134,4 +137,4 @@ $(cat "$tmp/mcl.md")
   Corridor 31 false frames); each target once per frame with Huber weights; map sigma 0.08 m; searching again every 20
   frames while locked (and 100 s of CPU).
 DOC
-echo "docs/track.md written"
+echo "docs/track.md and docs/track-infinite_corridor.svg written"
