@@ -34,7 +34,20 @@ later=$(for pair in infinite-corridor:infinite_corridor csail:csail intel:intel;
   frames=$(python3 -c "import json; print(len(json.load(open('data/real/$name-sonar.json'))['frames']))")
   half=$((frames / 2))
   "$bin" map extract --carmen data/real/raw/$raw-corrected.log.gz --last $((half - 1)) --out "$tmp/$name.json" > /dev/null
-  row "$name: frames $half-$((frames - 1)) on the map of 0-$((half - 1))" "$tmp/$name.json" data/real/$name-sonar.json \
+  # How much of the second half drives where the first half did (its truth within 2 m).
+  seen=$(python3 -c '
+import json, math, sys
+f = [x["truth"] for x in json.load(open(sys.argv[1]))["frames"]]
+h = len(f) // 2
+cells = {}
+for t in f[:h]: cells.setdefault((int(t[0] // 2), int(t[1] // 2)), []).append(t)
+def near(t):
+    c = (int(t[0] // 2), int(t[1] // 2))
+    return any(math.hypot(u[0] - t[0], u[1] - t[1]) < 2 for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+               for u in cells.get((c[0] + dx, c[1] + dy), []))
+print("%.0f" % (100 * sum(near(t) for t in f[h:]) / (len(f) - h)))' data/real/$name-sonar.json)
+  row "$name: frames $half-$((frames - 1)) on the map of 0-$((half - 1)) ($seen % of them within 2 m of its path)" \
+      "$tmp/$name.json" data/real/$name-sonar.json \
       --frames $half:$((frames - 1)) 3>> "$tmp/mcl.md"; done)
 # The README's picture: the real Infinite Corridor tracked.
 "$bin" track --map maps/real/infinite_corridor_real.json --log data/real/infinite_corridor-sonar.json --quiet \
@@ -59,6 +72,9 @@ $header
 $real
 
 ## A later visit: the map from the first half of the drive's laser scans, the second half tracked
+
+Much of a second half drives where the first half never did (the share within 2 m of the first half's path is in
+each row): those frames should come out \`ambiguous\` or \`lost\`, so coverage here is bounded by the map, not 100 %.
 
 $header
 $later
