@@ -200,7 +200,8 @@ int evaluate_track(const std::vector<std::string>& args, Context& ctx) {
       j["method"] = name;
       return j;
     };
-    nlohmann::json j = method == "both" ? nlohmann::json{{"method", "both"}, {"track", labelled(*tracker, "track")},
+    nlohmann::json j = method == "both" ? nlohmann::json{{"method", "both"},
+                                                         {"track", labelled(*tracker, "track")},
                                                          {"mcl", labelled(*filter, "mcl")}}
                                         : labelled(tracker ? *tracker : *filter, tracker ? "track" : "mcl");
     if (method == "both")

@@ -21,7 +21,8 @@ Around around(const Pose2& pose, std::span<const Pose2> particles, std::span<con
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    const Eigen::Vector3d d(particles[i].x - pose.x, particles[i].y - pose.y, wrap_angle(particles[i].theta - pose.theta));
+    const Eigen::Vector3d d(particles[i].x - pose.x, particles[i].y - pose.y,
+                            wrap_angle(particles[i].theta - pose.theta));
     if (d.head<2>().norm() > bound.false_xy || std::abs(d.z()) > bound.false_theta) continue;
     a.share += weights[i];
     mean += weights[i] * d;

@@ -282,7 +282,8 @@ class Tracker {
       // Its smoothed history over the stretch: before the lock its own estimates came from a wide
       // prior and may hold wrong matches, so those frames are tracked back from the lock instead.
       auto own = smoothed(log_, h.history, first_ + end);
-      own.erase(own.begin(), std::find_if(own.begin(), own.end(), [&](const auto& fb) { return fb.first >= first_ + i; }));
+      own.erase(own.begin(),
+                std::find_if(own.begin(), own.end(), [&](const auto& fb) { return fb.first >= first_ + i; }));
       for (const auto& [frame, b] : own) estimates[frame - first_].push_back({sources, b});
       if (!own.empty())
         for (const auto& [frame, b] : back_from(own.front().second, own.front().first))

@@ -203,8 +203,9 @@ FrameUpdate update(const Scene& scene, const PoseBelief& predicted, const FrameR
       // its first target with the type's detection probability (E[nu^2 / S] = 1), else a miss.
       const double pd = model.detection[index(first->type)];
       const double S = first->H * P * first->H.transpose() + sigma2(model, first->range);
-      const double hit = std::log((1.0 - model.clutter) * pd * std::exp(-0.5) / std::sqrt(2.0 * kPi * S) +
-                                  clutter_density) - log_clutter;
+      const double hit =
+          std::log((1.0 - model.clutter) * pd * std::exp(-0.5) / std::sqrt(2.0 * kPi * S) + clutter_density) -
+          log_clutter;
       const double miss = std::log(1.0 - pd);
       u.expected_fit += pd * hit + (1.0 - pd) * miss;
       u.expected_fit_var += pd * (1.0 - pd) * (hit - miss) * (hit - miss);

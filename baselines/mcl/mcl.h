@@ -86,7 +86,8 @@ struct MclResult {
 
 // Called after each frame's weighting with the particle set and its normalised weights (before
 // any resampling): what the filter believes at that frame.
-using MclFrameObserver = std::function<void(int frame, std::span<const Pose2> particles, std::span<const double> weights)>;
+using MclFrameObserver =
+    std::function<void(int frame, std::span<const Pose2> particles, std::span<const double> weights)>;
 
 // Holds the map's precomputed table; localize() is const and thread-safe.
 class MonteCarloLocalizer {

@@ -56,8 +56,8 @@ TEST(TrackCli, WritesOneLinePerFrameWithItsStatusPoseAndSigma) {
 }
 
 TEST(TrackCli, EvaluatePrintsTheTrackersScoreAndWithBothTheFiltersBeside) {
-  const std::vector<std::string> base{"evaluate", "--track", "--map", kMap, "--log", kLog, "--frames", "0:59",
-                                      "--quiet", "--json"};
+  const std::vector<std::string> base{"evaluate", "--track",  "--map", kMap,      "--log",
+                                      kLog,       "--frames", "0:59",  "--quiet", "--json"};
   CliRun r = run(base);
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
