@@ -43,7 +43,9 @@ TEST(TrackCli, WritesOneLinePerFrameWithItsStatusPoseAndSigma) {
     const std::string status = f["status"];
     EXPECT_TRUE(status == "locked" || status == "ambiguous" || status == "lost") << status;
     EXPECT_EQ(f.contains("sigma"), status == "locked") << f.dump();
-    if (status != "lost") EXPECT_TRUE(f.contains("x") && f.contains("y") && f.contains("theta")) << f.dump();
+    if (status != "lost") {
+      EXPECT_TRUE(f.contains("x") && f.contains("y") && f.contains("theta")) << f.dump();
+    }
     locked += status == "locked";
   }
   EXPECT_GT(locked, 30);  // a simulated drive locks within a few metres
