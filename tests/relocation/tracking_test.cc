@@ -3,7 +3,9 @@
 #include "relocation/tracking.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -119,6 +121,49 @@ TEST(Tracking, TheTruthExplainsAFrameBetterThanAPlaceAMetreAway) {
     better += right.log_likelihood > wrong.log_likelihood;
   }
   EXPECT_GE(better, 0.95 * n);
+}
+
+// The fit a frame is expected to give at the right place (FrameUpdate::expected_fit) is what
+// pipeline/track.h's search test measures a lock against: at the truth, windows of 6 frames of
+// the realistic sonar seldom fall 2 deviations short of it; 0.5 m and 10 deg away they often do.
+TEST(Tracking, TheRightPlaceFitsAsTheModelExpectsAndAPlaceHalfAMetreAwayFallsShort) {
+  const Building5 b;
+  std::mt19937_64 rng(5);
+  const Scene& scene = b.scene;
+  SimulatorConfig sim = SimulatorConfig::realistic();
+  struct Sums {
+    double fit = 0, expected = 0, variance = 0;
+    void add(const FrameUpdate& u) {
+      fit += u.log_likelihood - u.log_null;
+      expected += u.expected_fit;
+      variance += u.expected_fit_var;
+    }
+    double shortfall() const { return variance > 0 ? (expected - fit) / std::sqrt(variance) : 0.0; }
+  };
+  int windows = 0, right_short = 0, off_short = 0;
+  for (int w = 0; w < 60; ++w) {
+    Sums right, off;
+    for (int k = 0; k < 6; ++k) {
+      const Pose2 truth = random_free_pose(b.d.map, rng);
+      std::vector<double> ranges;
+      for (const auto& r : simulate_scan(scene, b.ring, truth, sim, rng))
+        ranges.push_back(r ? *r : std::numeric_limits<double>::quiet_NaN());
+      PoseBelief at;
+      at.pose = truth;
+      at.cov = Eigen::Vector3d(0.03 * 0.03, 0.03 * 0.03, 0.02 * 0.02).asDiagonal();
+      PoseBelief slid = at;
+      slid.pose = truth.compose({0.5, 0.0, 10.0 * std::numbers::pi / 180.0});
+      right.add(update(scene, at, {b.ring, ranges}, b.model));
+      off.add(update(scene, slid, {b.ring, ranges}, b.model));
+    }
+    ++windows;
+    right_short += right.shortfall() > 2.0;
+    off_short += off.shortfall() > 2.0;
+  }
+  std::printf("[ measured ] 6-frame windows 2 deviations short: %d of %d at the truth, %d 0.5 m / 10 deg away\n",
+              right_short, windows, off_short);
+  EXPECT_LE(right_short, 0.05 * windows);
+  EXPECT_GE(off_short, 0.8 * windows);
 }
 
 TEST(Tracking, ABadBeamModelIsRefused) {
