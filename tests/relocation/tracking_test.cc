@@ -16,6 +16,7 @@
 #include "geometry/errors.h"
 #include "maps/free_space.h"
 #include "support/datasets.h"
+#include "support/scenes.h"
 
 namespace echoloc {
 namespace {
@@ -164,6 +165,40 @@ TEST(Tracking, TheRightPlaceFitsAsTheModelExpectsAndAPlaceHalfAMetreAwayFallsSho
               right_short, windows, off_short);
   EXPECT_LE(right_short, 0.05 * windows);
   EXPECT_GE(off_short, 0.8 * windows);
+}
+
+// Returns from one wall share its map error (relocation/tracking.h): however many sonars hear
+// two facing walls, the pose across them is no surer than the walls' map error allows
+// (sigma_m^2 / 2, with the prior's information). Counted as independent, the 24 returns here
+// would claim a fifth of that variance.
+TEST(Tracking, ManyReturnsFromOneWallAreNoSurerThanTheWallsMapError) {
+  FeatureMap walls = testing::rectangle_room(5.0, 3.5).map;  // its four walls, not their corners
+  std::erase_if(walls.features, [](const Feature& f) { return f.target.type != TargetType::Plane; });
+  ASSERT_EQ(walls.features.size(), 4u);
+  const Scene scene = make_scene(walls);
+  // Twelve sonars facing each of the walls x = 0 and x = 5, a few centimetres apart.
+  std::vector<Pose2> ring;
+  for (int i = 0; i < 12; ++i) {
+    ring.push_back({0.1, -0.11 + 0.02 * i, 0.0});
+    ring.push_back({-0.1, -0.11 + 0.02 * i, std::numbers::pi});
+  }
+  std::mt19937_64 rng(3);
+  SimulatorConfig sim = SimulatorConfig::ideal();
+  sim.dropout = 0.0;
+  const Pose2 truth{2.5, 1.75, 0.0};
+  std::vector<double> ranges;
+  for (const auto& r : simulate_scan(scene, ring, truth, sim, rng))
+    ranges.push_back(r ? *r : std::numeric_limits<double>::quiet_NaN());
+  BeamModel model;
+  PoseBelief prior;
+  prior.pose = truth;
+  prior.cov = Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.05 * 0.05).asDiagonal();
+  const FrameUpdate u = update(scene, prior, {ring, ranges}, model);
+  ASSERT_EQ(u.matched, 24);
+  const double m2 = model.map_sigma * model.map_sigma;
+  const double bound = 1.0 / (1.0 / prior.cov(0, 0) + 2.0 / m2);  // two walls, each one sigma_m
+  EXPECT_GE(u.posterior.cov(0, 0), bound * (1.0 - 1e-6));
+  EXPECT_LE(u.posterior.cov(0, 0), 1.5 * bound);
 }
 
 TEST(Tracking, ABadBeamModelIsRefused) {
