@@ -78,12 +78,22 @@ bool same_place(const Pose2& a, const Pose2& b, const TrackConfig& c) {
   return std::hypot(a.x - b.x, a.y - b.y) <= c.merge_xy && std::abs(wrap_angle(a.theta - b.theta)) <= c.merge_theta;
 }
 
+// A belief's covariance in the map frame: the filter's plus the map's own error, a bias that
+// matching the same walls again and again does not reduce (relocation/tracking.h). Measured on
+// the locked frames of the real drives, position error over the filter's sigma alone has a median
+// of 1.5-2.0 (consistent: 1.15); with the map's added, 0.7-1.0.
+Eigen::Matrix3d in_the_map(const PoseBelief& b, const TrackConfig& c) {
+  const double m2 = c.beam.map_sigma * c.beam.map_sigma;
+  return b.cov + Eigen::Vector3d(m2, m2, 0.0).asDiagonal().toDenseMatrix();
+}
+
 // Whether a belief is sure enough to be called a lock: three standard deviations inside the
 // bound past which a locked frame is false (1 m, 10 deg; TrackConfig::lock_sigma).
 bool sure(const PoseBelief& b, const TrackConfig& c) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(b.cov.topLeftCorner<2, 2>());
+  const Eigen::Matrix3d cov = in_the_map(b, c);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(cov.topLeftCorner<2, 2>());
   return std::sqrt(std::max(xy.eigenvalues().maxCoeff(), 0.0)) <= c.lock_sigma.x() &&
-         std::sqrt(std::max(b.cov(2, 2), 0.0)) <= c.lock_sigma.y();
+         std::sqrt(std::max(cov(2, 2), 0.0)) <= c.lock_sigma.y();
 }
 
 double cpu_ms() { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
@@ -315,7 +325,7 @@ class Tracker {
       f.pose = chosen.belief.pose;
       if (agree && sure(chosen.belief, config_)) {
         f.status = TrackStatus::Locked;
-        f.sigma = chosen.belief.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+        f.sigma = in_the_map(chosen.belief, config_).diagonal().cwiseMax(0.0).cwiseSqrt();
         f.hypotheses = std::max(1, status_[i] == TrackStatus::Locked ? count_[i] : 1);
       } else {
         f.status = TrackStatus::Ambiguous;

@@ -137,12 +137,14 @@ $(cat "$tmp/mcl.md")
 
 ## Where it fails, and why (measured)
 
-- **Near misses that stay locked.** Every false lock left is within 1.01 m and 11.6 deg of the truth: the right place
-  with a biased estimate. The covariance is too small there: over the locked frames of the three real drives, the
-  position error in units of its reported sigma has a median of 1.5-2.0 and a 99th percentile of 8-19 (a consistent
-  estimate: 1.15 and 2.8), the heading's 0.9-1.0 and 4.4-6.6 (0.67 and 2.6). The update counts every return as
-  independent, but returns from one wall share that wall's map error, frame after frame. A bias of the map (extracted
-  from half the scans on a later visit) becomes a bias of the pose with a confident covariance.
+- **Near misses that stay locked.** Every false lock left is within 1.03 m and 11.6 deg of the truth: the right place
+  with a biased estimate, slid along a corridor where the search it called for could not find the place again.
+- **The reported sigma.** A locked frame's sigma is the filter's plus the map's own error (0.03 m), a bias that
+  matching the same walls again and again does not reduce. Over the locked frames of the three real drives the position
+  error in units of that sigma (the larger of x and y) has a median of 0.7-1.0 and a 99th percentile of 3-13 (a
+  consistent estimate: 1.15 and 2.8; the filter's sigma alone gave 1.5-2.0 and 8-19); the heading's 0.9-1.0 and
+  4.5-6.5 (0.67 and 2.6). The tails are the slides above: the update counts each frame's returns as new evidence, while
+  a wall's map error is the same frame after frame.
 - **Coverage.** Frames over ground the map does not explain, and stretches where a slid lock was ended, come out
   \`ambiguous\` until the next search finds the place again: on the real Infinite Corridor 10 front sonars give 3.4
   returns a frame, and the search needs its segment of 10 frames. On the later visits the stretches the first half never

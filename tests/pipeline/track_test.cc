@@ -85,6 +85,24 @@ INSTANTIATE_TEST_SUITE_P(Environments, SeededDrives,
                                            DriveCase{"museum", 105, 0}),
                          case_name);
 
+// A locked frame's sigma is its uncertainty in the map frame: never below the map's own error,
+// however many returns matched the same walls (pipeline/track.cc, in_the_map).
+TEST(Track, ALockedFramesSigmaIncludesTheMapsOwnError) {
+  const testing::Dataset d = testing::shipped_dataset("building1", "drive");
+  const SegmentRelocator relocator(d.map, d.config);
+  const TrackConfig config;
+  const TrackResult r = track(relocator, random_drive(d.map, "building1", 11), 0, 80, config);
+  int locked = 0;
+  for (const TrackFrame& f : r.frames) {
+    if (f.status != TrackStatus::Locked) continue;
+    ++locked;
+    ASSERT_TRUE(f.sigma.has_value());
+    EXPECT_GE(f.sigma->x(), config.beam.map_sigma) << "frame " << f.frame;
+    EXPECT_GE(f.sigma->y(), config.beam.map_sigma) << "frame " << f.frame;
+  }
+  EXPECT_GT(locked, 60);
+}
+
 TEST(Track, AKidnappedRobotsLockEndsAndANewOneFormsWhereItWasPut) {
   const testing::Dataset d = testing::shipped_dataset("building5", "drive");
   const SonarLog drive = random_drive(d.map, "building5", 7);
