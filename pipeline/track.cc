@@ -155,6 +155,7 @@ class Tracker {
       const bool falls_short = !best || best->fit.shortfall() > config_.search_shortfall;
       const bool due = k - last_seed_ >= config_.window;
       if (locked_before ? falls_short && due : !fits || due) {
+        if (locked_before) twin(k);  // a cheap local rival first, then the global search
         if (seed(k)) last_seed_ = k;
       }
       decide(k, locked_before);
@@ -186,12 +187,45 @@ class Tracker {
       const Hypothesis& h = pool_[id];
       if (h.fit.sum() < -2.0 * config_.fit_margin) continue;
       if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
-      if (std::any_of(kept.begin(), kept.end(),
-                      [&](int o) { return same_place(pool_[o].belief().pose, h.belief().pose, config_); }))
+      const auto same = std::find_if(kept.begin(), kept.end(), [&](int o) {
+        return same_place(pool_[o].belief().pose, h.belief().pose, config_);
+      });
+      if (same != kept.end()) {  // one place: what confirmed either confirmed it
+        pool_[*same].confirmed = std::max(pool_[*same].confirmed, h.confirmed);
         continue;
+      }
       if (static_cast<int>(kept.size()) < config_.max_hypotheses) kept.push_back(id);
     }
     alive_ = std::move(kept);
+  }
+
+  // A wide twin of the best hypothesis: its belief W frames ago with a seed's spread, carried
+  // over those frames again. If the lock has slid, the wider gate lets the returns pull the twin
+  // back to the place (a rival the global search, needing a place a segment can tell apart, may
+  // not find); if not, the twin merges with the lock. It is born as any later hypothesis is.
+  void twin(int k) {
+    const int from = std::max(first_, k - config_.window);
+    const std::vector<Step>& h = pool_[alive_.front()].history;
+    const auto start = std::find_if(h.begin(), h.end(), [&](const Step& st) { return st.frame == from; });
+    if (start == h.end()) return;
+    Hypothesis t;
+    t.id = static_cast<int>(pool_.size());
+    PoseBelief belief = start->posterior;
+    belief.cov = config_.seed_sigma.cwiseProduct(config_.seed_sigma).asDiagonal();
+    t.history.push_back({from, belief, belief});
+    std::vector<double> ranges;
+    for (int j = from + 1; j <= k; ++j) {
+      const PoseBelief prior = predict(belief, odometry_step(log_, j - 1, j), config_.odometry);
+      const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
+      ++stats_.updates;
+      t.fit.push(u, config_.fit_frames);
+      t.history.push_back({j, prior, u.posterior});
+      belief = u.posterior;
+    }
+    t.score = pool_[alive_.front()].score - config_.birth_penalty;  // as any hypothesis born later
+    pool_.push_back(std::move(t));
+    alive_.push_back(pool_.back().id);
+    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
   }
 
   // Hypotheses from the search over the segment ending at frame k. False if too few frames.
@@ -241,7 +275,10 @@ class Tracker {
     const Hypothesis& b = pool_[alive_.front()];
     best_[i] = b.belief();
     const double rival = alive_.size() > 1 ? pool_[alive_[1]].score : -std::numeric_limits<double>::infinity();
-    const bool was_this = locked_before && locked_by_[i - 1] == b.id;
+    // The lock holds while the best is the place that held it (a twin that merged with it is).
+    const bool was_this =
+        locked_before &&
+        (locked_by_[i - 1] == b.id || same_place(pool_[locked_by_[i - 1]].belief().pose, b.belief().pose, config_));
     const double margin = was_this ? config_.unlock_margin : config_.lock_margin;
     const bool consistent = b.fit.sum() >= -config_.fit_margin;
     const bool locks =

@@ -7,8 +7,9 @@
 //       h.score += update(h, returns of k).log_likelihood     //   match, score, refine
 //     merge(hypotheses); prune(hypotheses)                    // agreeing ones merge; weak and
 //                                                             //   inconsistent ones go
-//     if not locked and (the best explains too little, or W frames since the last search),
-//     or locked and the best fits less than the right place would (at most once a window):
+//     if locked and the best fits less than the right place would (at most once a window):
+//       hypotheses += the best's wide twin                    // re-tracked over the window from a seed's spread
+//     if that, or not locked and (the best explains too little, or W frames since the last search):
 //       hypotheses += segment_relocation(frames k-W+1..k)     // the search: pipeline/segment_relocation.h
 //     status k = locked     if the best leads every rival by lock_margin and explains its frames
 //                ambiguous  if hypotheses remain
@@ -56,7 +57,8 @@ struct TrackConfig {
   int fit_frames = 6;
   // A locked hypothesis whose last fit_frames frames explain their returns this many standard
   // deviations less than the beam model expects of the right place (FrameUpdate::expected_fit)
-  // calls for a search (at most one per window): a rival found there ends a lock that has slid.
+  // calls for rivals (at most once a window): its wide twin (its belief a window back with
+  // seed_sigma, tracked again) and a search. A rival that out-explains it ends a lock that slid.
   // At the true poses of the real logs 0-5 % of 6-frame windows fall 2 deviations short (a false
   // alarm costs one search), and a lock that has slid 0.5 m / 10 deg on CSAIL 1-4 (docs/track.md).
   double search_shortfall = 2.0;

@@ -111,16 +111,19 @@ $(cat "$tmp/mcl.md")
 - **Merge, prune**: hypotheses closer than 0.5 m / 0.15 rad merge (the better keeps its history); those 25 nats
   behind the best, or whose last 6 frames explain 16 nats less than "all clutter" would, are dropped; 24 at most.
 - **Search again** while not locked, from segments that do not overlap (every W frames), or at once when the best
-  hypothesis stops explaining the returns. While locked, a search runs (at most one a window) when the locked
+  hypothesis stops explaining the returns. While locked, rivals are sought (at most once a window) when the locked
   hypothesis's last 6 frames fit their returns 2 standard deviations less than the beam model expects of the right
   place: each sensor whose cone holds a target is expected to hear it with the type's detection probability, which
   gives the expected log-likelihood over "all clutter" and its variance (\`FrameUpdate::expected_fit\`). At the true
   poses of the real logs, matched with the same model, 0 % (CSAIL), 0.2 % (Intel) and 5 % (Infinite Corridor) of
   6-frame windows fall 2 deviations short, the worst 0.1, 2.3 and 3.9; a lock that has slid 0.5 m / 10 deg on CSAIL
-  falls 1-4 short. A false alarm costs one search, not the lock. A
-  search that finds the right place there gives the lock a rival that out-explains it, and the lock ends. The "all
-  clutter" test alone cannot see this: a slid hypothesis still matches one or two returns a frame and stays level with
-  "nowhere".
+  falls 1-4 short. A false alarm costs a search, not the lock. The rivals are the lock's wide twin (its
+  belief a window back with a seed's spread, 0.5 m / 5.7 deg, tracked over the window again: the wider gate lets the
+  returns pull it back to the place when the lock has slid a metre along a corridor, where a segment's search cannot
+  tell the place apart) and a global search (a kidnapping). Each is born 6 nats below the lock, as any later
+  hypothesis; one that out-explains the lock ends it, and one at the lock's place merges with it (what confirmed
+  either confirmed it; the lock holds while the best is the place that held it). The "all clutter" test alone cannot
+  see a slid lock: it still matches one or two returns a frame and stays level with "nowhere".
 - **Lock** when the best hypothesis leads every rival by 12 nats (it holds down to 6), explains its last frames
   (6 frames not 8 nats below "all clutter": at the true poses of the real logs one 6-frame window in 1941 falls below
   -6.5) and a second, independent search has found it again. A hypothesis born later starts 6 nats below the best.
@@ -137,8 +140,10 @@ $(cat "$tmp/mcl.md")
 
 ## Where it fails, and why (measured)
 
-- **Near misses that stay locked.** Every false lock left is within 1.03 m and 11.6 deg of the truth: the right place
-  with a biased estimate, slid along a corridor where the search it called for could not find the place again.
+- **Coverage traded for honesty.** The wide twin took the last false locks (a lock slid 1 m along the real corridor,
+  which a segment's search could not find again) but on CSAIL a twin 1 m / 10 deg off sometimes out-explains a right
+  lock for a while: those frames are \`ambiguous\` (CSAIL coverage 98.8 % without twins, 89.4 % with them; the
+  corridor's 92.4 % and 2 false-lock frames became 95.2 % and none).
 - **The reported sigma.** A locked frame's sigma is the filter's plus the map's own error (0.03 m), a bias that
   matching the same walls again and again does not reduce. Over the locked frames of the three real drives the position
   error in units of that sigma (the larger of x and y) has a median of 0.7-1.0 and a 99th percentile of 3-13 (a
