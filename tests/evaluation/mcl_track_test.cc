@@ -17,22 +17,14 @@ namespace {
 
 using testing::l_room_drive;
 
-// The filter as the baseline's own tests run it (tests/baselines/mcl/mcl_test.cc).
-MclConfig config_for(const SonarLog& log) {
-  MclConfig c;
-  c.particles = 20000;
-  c.min_range = log.min_range;
-  c.max_range = log.max_range;
-  c.seed = 9;
-  return c;
-}
+using testing::l_room_mcl_config;
 
 class MclTrackDrives : public ::testing::TestWithParam<unsigned> {};
 
 TEST_P(MclTrackDrives, LocksOnTheTruthAndNowhereElse) {
   const SonarLog log = l_room_drive(GetParam());
   ASSERT_GT(log.frames.size(), 40u);
-  const MonteCarloLocalizer mcl(testing::l_room().map, config_for(log));
+  const MonteCarloLocalizer mcl(testing::l_room().map, l_room_mcl_config(log));
   const TrackResult r = track_with_mcl(mcl, log, 0, 39);
   ASSERT_EQ(r.frames.size(), 40u);
   EXPECT_EQ(r.frames.front().frame, 0);
@@ -56,7 +48,7 @@ INSTANTIATE_TEST_SUITE_P(Seeds, MclTrackDrives, ::testing::Values(21u, 22u, 23u)
 
 TEST(MclTrack, WatchingEveryFrameLeavesTheFiltersRunUnchanged) {
   const SonarLog log = l_room_drive(21);
-  MclConfig c = config_for(log);
+  MclConfig c = l_room_mcl_config(log);
   c.particles = 5000;
   const MonteCarloLocalizer mcl(testing::l_room().map, c);
   const MclResult alone = mcl.localize(log, 3, 25);

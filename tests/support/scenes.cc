@@ -145,4 +145,13 @@ SonarLog l_room_drive(unsigned seed) {
                              OdometryConfig{}, rng);
 }
 
+MclConfig l_room_mcl_config(const SonarLog& log) {
+  MclConfig c;
+  c.particles = 20000;
+  c.min_range = log.min_range;
+  c.max_range = log.max_range;
+  c.seed = 9;
+  return c;
+}
+
 }  // namespace echoloc::testing

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "baselines/mcl/mcl.h"
 #include "data/sonar_log.h"
 #include "geometry/pose2.h"
 #include "maps/feature_map.h"
@@ -34,6 +35,8 @@ TestScene room_grid(int nx, int ny, double room = 4.0, double door = 1.0, double
 // A seeded drive through l_room() (its waypoints past the pillar and the display case) with the
 // ideal simulator (data/simulator.h) and drifting odometry (data/odometry.h's defaults).
 SonarLog l_room_drive(unsigned seed = 21);
+// The MCL baseline as its tests run it on that drive: 20000 particles, seed 9, the log's range limits.
+MclConfig l_room_mcl_config(const SonarLog& log);
 
 // A uniformly drawn pose in the free space, at least `clearance` from every wall and obstacle.
 Pose2 random_pose(const TestScene& scene, std::mt19937_64& rng, double clearance = 0.45);

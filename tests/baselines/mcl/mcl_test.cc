@@ -203,15 +203,7 @@ TEST(MclMap, OpenWallsLeaveTheCellsClearOfThemFree) {
 }
 
 using testing::l_room_drive;
-
-MclConfig drive_config(const SonarLog& log) {
-  MclConfig c;
-  c.particles = 20000;
-  c.min_range = log.min_range;
-  c.max_range = log.max_range;
-  c.seed = 9;
-  return c;
-}
+MclConfig drive_config(const SonarLog& log) { return testing::l_room_mcl_config(log); }
 
 TEST(Mcl, ConvergesToTheTruthOnADrive) {
   const SonarLog log = l_room_drive();
