@@ -155,7 +155,7 @@ class Tracker {
       const bool falls_short = !best || best->fit.shortfall() > config_.search_shortfall;
       const bool due = k - last_seed_ >= config_.window;
       if (locked_before ? falls_short && due : !fits || due) {
-        if (locked_before) twin(k);  // a cheap local rival first, then the global search
+        if (locked_before && best) twin(k);  // a cheap local rival first, then the global search
         if (seed(k)) last_seed_ = k;
       }
       decide(k, locked_before);
