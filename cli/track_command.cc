@@ -75,7 +75,8 @@ Tracked run_track(const po::variables_map& vm, const RelocationOptions& ro, cons
   t.map = read_map(required(vm, "map"));
   t.log = read_log(log_path);
   if (t.log.frames.empty()) throw InputError(log_path + ": the log has no frames");
-  const auto [first, last] = frames_of(vm, t.log);
+  const FrameRange range = frames_of(vm, t.log);
+  const int first = range.first, last = range.last;
   const RelocationConfig rc = ro.config(vm, t.log);
   const SegmentRelocator relocator(t.map, rc, ro.segment());
   TrackConfig tc = to.config();
