@@ -195,9 +195,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]",
              desc, args, vm, ctx))
     return 0;
-  const std::string method = vm["method"].as<std::string>();
-  if (method != "search" && method != "mcl" && method != "both")
-    throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  const std::string method = method_of(vm);
   if (vm.count("html") && method != "search") throw UsageError("--html reports --method search only");
   if (ec.window < 1 || ec.stride < 1) throw UsageError("--window and --stride must be at least 1");
   if (!(ec.success_xy > 0.0) || !(success_theta_deg > 0.0))

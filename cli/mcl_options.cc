@@ -74,4 +74,11 @@ MclConfig MclOptions::config(const po::variables_map& vm, const SonarLog& log) c
   return c;
 }
 
+std::string method_of(const boost::program_options::variables_map& vm) {
+  const std::string method = vm["method"].as<std::string>();
+  if (method != "search" && method != "mcl" && method != "both")
+    throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  return method;
+}
+
 }  // namespace echoloc

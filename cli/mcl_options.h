@@ -30,6 +30,9 @@ class MclOptions {
   double plane_deg_ = 0.0, corner_deg_ = 0.0, edge_deg_ = 0.0, cylinder_deg_ = 0.0;
 };
 
+// The value of --method: search, mcl or both; throws UsageError for anything else.
+std::string method_of(const boost::program_options::variables_map& vm);
+
 // `echoloc evaluate --method mcl|both`: evaluates MCL (and with "both" the search too) on the
 // log and prints the tables, or one JSON object (`json`), to ctx.out.
 int evaluate_baseline(const std::string& method, const MclConfig& mcl_config, const SegmentRelocator& relocator,

@@ -61,34 +61,65 @@ FrameRange frames_of(const po::variables_map& vm, const SonarLog& log) {
   return r;
 }
 
-struct Tracked {
+// The map and the log, read once, and the frames to track.
+struct Drive {
   FeatureMap map;
   SonarLog log;
+  FrameRange frames;
+};
+
+Drive read_drive(const po::variables_map& vm) {
+  Drive d;
+  const std::string log_path = required(vm, "log");
+  d.map = read_map(required(vm, "map"));
+  d.log = read_log(log_path);
+  if (d.log.frames.empty()) throw InputError(log_path + ": the log has no frames");
+  d.frames = frames_of(vm, d.log);
+  return d;
+}
+
+// A drive tracked (by the tracker or MCL) and its CPU time.
+struct Tracked {
   TrackResult result;
   double cpu_ms = 0;
 };
 
-Tracked run_track(const po::variables_map& vm, const RelocationOptions& ro, const TrackOptions& to, Context& ctx,
-                  const std::string& label) {
-  Tracked t;
-  const std::string log_path = required(vm, "log");
-  t.map = read_map(required(vm, "map"));
-  t.log = read_log(log_path);
-  if (t.log.frames.empty()) throw InputError(log_path + ": the log has no frames");
-  const FrameRange range = frames_of(vm, t.log);
-  const int first = range.first, last = range.last;
-  const RelocationConfig rc = ro.config(vm, t.log);
-  const SegmentRelocator relocator(t.map, rc, ro.segment());
+double cpu_ms_since(std::clock_t c0) { return 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
+
+Tracked run_track(const Drive& d, const po::variables_map& vm, const RelocationOptions& ro, const TrackOptions& to,
+                  Context& ctx, const std::string& label) {
+  const RelocationConfig rc = ro.config(vm, d.log);
+  const SegmentRelocator relocator(d.map, rc, ro.segment());
   TrackConfig tc = to.config();
   tc.beam.use(rc.sensor, vm.count("sensor-model") > 0);  // the tracker hears the relocator's sonar
   Progress progress(ctx.err, label, verbosity(vm), is_terminal(ctx.err));
+  const int first = d.frames.first;
   const std::clock_t c0 = std::clock();
-  t.result = track(relocator, t.log, first, last, tc, [&](int done, int total) {
+  Tracked t;
+  t.result = track(relocator, d.log, first, d.frames.last, tc, [&](int done, int total) {
     progress.step(done, total, "frame " + std::to_string(first + done - 1));
   });
-  t.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  t.cpu_ms = cpu_ms_since(c0);
   progress.finish();
   return t;
+}
+
+// MCL over the same frames, read as a tracked drive (evaluation/mcl_track.h).
+Tracked run_mcl_track(const Drive& d, const po::variables_map& vm, const MclOptions& mo) {
+  const std::clock_t c0 = std::clock();
+  const MonteCarloLocalizer mcl(d.map, mo.config(vm, d.log));
+  Tracked t;
+  t.result = track_with_mcl(mcl, d.log, d.frames.first, d.frames.last);
+  t.cpu_ms = cpu_ms_since(c0);
+  return t;
+}
+
+TrackScore scored(const Tracked& t, const Drive& d, const po::variables_map& vm) {
+  try {
+    return score_track(t.result, d.log, t.cpu_ms);
+  } catch (const InputError& e) {
+    throw InputError(required(vm, "log") + ": " + e.what());
+  }
 }
 
 nlohmann::json frame_json(const TrackFrame& f) {
@@ -122,7 +153,8 @@ int track_command(const std::vector<std::string>& args, Context& ctx) {
   po::variables_map vm;
   if (!parse("echoloc track --map M --log L [--out F] [options]", desc, args, vm, ctx)) return 0;
   const std::string out_path = vm["out"].as<std::string>();
-  const Tracked t = run_track(vm, ro, to, ctx, "track");
+  const Drive d = read_drive(vm);
+  const Tracked t = run_track(d, vm, ro, to, ctx, "track");
   std::ofstream file;
   if (out_path != "-") {
     file.open(out_path + ".part");
@@ -136,35 +168,9 @@ int track_command(const std::vector<std::string>& args, Context& ctx) {
     file.close();
     if (std::rename((out_path + ".part").c_str(), out_path.c_str()) != 0) throw InputError(out_path + ": cannot write");
   }
-  if (vm.count("svg")) json_support::write_file(vm["svg"].as<std::string>(), track_svg(t.map, t.log, t.result));
+  if (vm.count("svg")) json_support::write_file(vm["svg"].as<std::string>(), track_svg(d.map, d.log, t.result));
   return 0;
 }
-
-namespace {
-
-// MCL over the same frames, read as a tracked drive (evaluation/mcl_track.h).
-Tracked run_mcl_track(const po::variables_map& vm, const MclOptions& mo) {
-  Tracked t;
-  t.map = read_map(required(vm, "map"));
-  t.log = read_log(required(vm, "log"));
-  if (t.log.frames.empty()) throw InputError(required(vm, "log") + ": the log has no frames");
-  const FrameRange r = frames_of(vm, t.log);
-  const std::clock_t c0 = std::clock();
-  const MonteCarloLocalizer mcl(t.map, mo.config(vm, t.log));
-  t.result = track_with_mcl(mcl, t.log, r.first, r.last);
-  t.cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  return t;
-}
-
-TrackScore scored(const Tracked& t, const po::variables_map& vm) {
-  try {
-    return score_track(t.result, t.log, t.cpu_ms);
-  } catch (const InputError& e) {
-    throw InputError(required(vm, "log") + ": " + e.what());
-  }
-}
-
-}  // namespace
 
 int evaluate_track(const std::vector<std::string>& args, Context& ctx) {
   RelocationOptions ro;
@@ -188,13 +194,12 @@ int evaluate_track(const std::vector<std::string>& args, Context& ctx) {
   if (!parse("echoloc evaluate --track --map M --log L [--frames A:B] [--json] [--method search|mcl|both] [options]",
              desc, args, vm, ctx))
     return 0;
-  const std::string method = vm["method"].as<std::string>();
-  if (method != "search" && method != "mcl" && method != "both")
-    throw UsageError("--method must be search, mcl or both, not '" + method + "'");
+  const std::string method = method_of(vm);
   const std::string title = required(vm, "map") + " / " + required(vm, "log");
+  const Drive d = read_drive(vm);
   std::optional<TrackScore> tracker, filter;
-  if (method != "mcl") tracker = scored(run_track(vm, ro, to, ctx, "evaluate --track"), vm);
-  if (method != "search") filter = scored(run_mcl_track(vm, mo), vm);
+  if (method != "mcl") tracker = scored(run_track(d, vm, ro, to, ctx, "evaluate --track"), d, vm);
+  if (method != "search") filter = scored(run_mcl_track(d, vm, mo), d, vm);
   if (vm["json"].as<bool>()) {
     const auto labelled = [&](const TrackScore& s, const char* name) {
       nlohmann::json j = track_json(s);

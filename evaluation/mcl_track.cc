@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 
 #include "baselines/mcl/cluster.h"
 
@@ -52,10 +52,7 @@ TrackResult track_with_mcl(const MonteCarloLocalizer& mcl, const SonarLog& log, 
     if (!clusters.empty()) {
       f.pose = clusters.front().pose;
       const Around a = around(*f.pose, particles, weights, bound);
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(a.cov.topLeftCorner<2, 2>());
-      const bool sure = std::sqrt(std::max(xy.eigenvalues().maxCoeff(), 0.0)) <= tracker.lock_sigma.x() &&
-                        std::sqrt(std::max(a.cov(2, 2), 0.0)) <= tracker.lock_sigma.y();
-      f.status = a.share > 0.5 && sure ? TrackStatus::Locked : TrackStatus::Ambiguous;
+      f.status = a.share > 0.5 && tracker.sure(a.cov) ? TrackStatus::Locked : TrackStatus::Ambiguous;
       if (f.status == TrackStatus::Locked) f.sigma = a.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
     }
     out.frames.push_back(f);

@@ -89,12 +89,7 @@ Eigen::Matrix3d in_the_map(const PoseBelief& b, const TrackConfig& c) {
 
 // Whether a belief is sure enough to be called a lock: three standard deviations inside the
 // bound past which a locked frame is false (1 m, 10 deg; TrackConfig::lock_sigma).
-bool sure(const PoseBelief& b, const TrackConfig& c) {
-  const Eigen::Matrix3d cov = in_the_map(b, c);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(cov.topLeftCorner<2, 2>());
-  return std::sqrt(std::max(xy.eigenvalues().maxCoeff(), 0.0)) <= c.lock_sigma.x() &&
-         std::sqrt(std::max(cov(2, 2), 0.0)) <= c.lock_sigma.y();
-}
+bool sure(const PoseBelief& b, const TrackConfig& c) { return c.sure(in_the_map(b, c)); }
 
 double cpu_ms() { return 1000.0 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
@@ -165,6 +160,20 @@ class Tracker {
   }
 
  private:
+  void best_first() {
+    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
+  }
+  Eigen::Matrix3d seed_cov() const { return config_.seed_sigma.cwiseProduct(config_.seed_sigma).asDiagonal(); }
+
+  // A belief carried by the odometry from frame `from` to frame `to` (either way) and updated by
+  // frame `to`'s returns: its prior there and the update.
+  std::pair<PoseBelief, FrameUpdate> carry(const PoseBelief& belief, int from, int to) {
+    std::vector<double> ranges;
+    const PoseBelief prior = predict(belief, odometry_step(log_, from, to), config_.odometry);
+    ++stats_.updates;
+    return {prior, update(relocator_.relocator().scene(), prior, returns_of(log_, to, ranges), config_.beam)};
+  }
+
   // Moves every live hypothesis to frame k and lets frame k's returns score and update it.
   void advance(int k) {
     const Pose2 delta = odometry_step(log_, k - 1, k);
@@ -181,7 +190,7 @@ class Tracker {
     }
     // Merge hypotheses that agree (the better keeps its history), drop the inconsistent and
     // those far behind, keep the strongest few.
-    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
+    best_first();
     std::vector<int> kept;
     for (int id : alive_) {
       const Hypothesis& h = pool_[id];
@@ -211,21 +220,17 @@ class Tracker {
     Hypothesis t;
     t.id = static_cast<int>(pool_.size());
     PoseBelief belief = start->posterior;
-    belief.cov = config_.seed_sigma.cwiseProduct(config_.seed_sigma).asDiagonal();
+    belief.cov = seed_cov();
     t.history.push_back({from, belief, belief});
-    std::vector<double> ranges;
     for (int j = from + 1; j <= k; ++j) {
-      const PoseBelief prior = predict(belief, odometry_step(log_, j - 1, j), config_.odometry);
-      const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
-      ++stats_.updates;
+      const auto [prior, u] = carry(t.belief(), j - 1, j);
       t.fit.push(u, config_.fit_frames);
       t.history.push_back({j, prior, u.posterior});
-      belief = u.posterior;
     }
     t.score = pool_[alive_.front()].score - config_.birth_penalty;  // as any hypothesis born later
     pool_.push_back(std::move(t));
     alive_.push_back(pool_.back().id);
-    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
+    best_first();
   }
 
   // Hypotheses from the search over the segment ending at frame k. False if too few frames.
@@ -252,13 +257,13 @@ class Tracker {
       h.score = alive_.empty() ? 0.0 : best - config_.birth_penalty;
       PoseBelief b;
       b.pose = s.pose;
-      b.cov = config_.seed_sigma.cwiseProduct(config_.seed_sigma).asDiagonal();
+      b.cov = seed_cov();
       h.history.push_back({k, b, b});
       pool_.push_back(std::move(h));
       alive_.push_back(pool_.back().id);
       ++taken;
     }
-    std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return pool_[a].score > pool_[b].score; });
+    best_first();
     if (static_cast<int>(alive_.size()) > config_.max_hypotheses) alive_.resize(config_.max_hypotheses);
     return true;
   }
@@ -295,11 +300,8 @@ class Tracker {
   std::vector<std::pair<int, PoseBelief>> back_from(PoseBelief belief, int from) {
     std::vector<std::pair<int, PoseBelief>> out;
     RecentFit fit;
-    std::vector<double> ranges;
     for (int j = from - 1; j >= first_; --j) {
-      const PoseBelief prior = predict(belief, odometry_step(log_, j + 1, j), config_.odometry);
-      const FrameUpdate u = update(relocator_.relocator().scene(), prior, returns_of(log_, j, ranges), config_.beam);
-      ++stats_.updates;
+      const FrameUpdate u = carry(belief, j + 1, j).second;
       fit.push(u, config_.fit_frames);
       if (fit.sum() < -config_.fit_margin || fit.shortfall() > config_.search_shortfall) break;
       belief = u.posterior;
@@ -398,6 +400,12 @@ const char* to_string(TrackStatus s) {
       return "lost";
   }
   return "lost";
+}
+
+bool TrackConfig::sure(const Eigen::Matrix3d& cov) const {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(cov.topLeftCorner<2, 2>());
+  return std::sqrt(std::max(xy.eigenvalues().maxCoeff(), 0.0)) <= lock_sigma.x() &&
+         std::sqrt(std::max(cov(2, 2), 0.0)) <= lock_sigma.y();
 }
 
 void TrackConfig::validate() const {

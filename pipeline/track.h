@@ -70,6 +70,9 @@ struct TrackConfig {
   double merge_theta = 0.15;
   int max_hypotheses = 24;  // the weakest beyond these are dropped
 
+  // Whether a pose with this covariance of (x, y, theta) is sure enough to lock: its worst
+  // position axis and its heading within lock_sigma.
+  bool sure(const Eigen::Matrix3d& cov) const;
   // Throws ConfigError naming the field if a value is outside its domain.
   void validate() const;
 };
