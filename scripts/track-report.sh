@@ -87,6 +87,11 @@ cluster, locked where more than half of the weight lies within 1 m / 10 deg of i
 sure-pose bound (evaluation/mcl_track.h). It has no smoothing: its first lock is its online one. The last column is
 MCL's CPU over the tracker's.
 
+The options: \`--method\` picks what is scored, \`search\` (the default: the tracker, seeded by Algorithm 1), \`mcl\` or
+\`both\`. It is a choice of experiment, not a tuning value, so no sensor or odometry model could set it; the default is
+the tracker because MCL costs 73-185x its CPU on the simulated drives (the table below). \`--json\` prints the same
+figures as one JSON object instead of a table (docs/FORMATS.md); off by default, for people at a terminal.
+
 | drive | frames | coverage | locked within 0.10 m / 5 deg | within 0.25 m / 10 deg | false locks | first lock after | CPU | MCL / tracker CPU |
 | --- | --- | --- | --- | --- | --- | --- | --- | --- |
 $(cat "$tmp/mcl.md")
