@@ -107,17 +107,19 @@ int align_maps(const std::vector<std::string>& args, Context& ctx) {
 
 int map_command(const std::vector<std::string>& args, Context& ctx) {
   if (args.empty())
-    throw UsageError("missing map subcommand (derive, make, extract or rasterize; try echoloc map --help)");
+    throw UsageError("missing map subcommand (derive, make, extract, rasterize or move; try echoloc map --help)");
   if (args[0] == "--help" || args[0] == "-h") {
     ctx.out << "usage: echoloc map derive --map IN --out OUT\n"
                "       echoloc map extract (--carmen FILE | --log FILE) --out MAP [options]\n"
                "       echoloc map extract --grid MAP.yaml --out MAP [--svg F]\n"
                "       echoloc map rasterize --map MAP --resolution R --out OUT.yaml\n"
+               "       echoloc map move --map MAP --pose X,Y,THETA [--scale S] --out OUT\n"
                "       echoloc map make --env NAME --out OUT\n\n"
                "  derive   add the corners and edges where the map's walls meet\n"
                "  extract  build a map from laser scans at known poses (a CARMEN log), a sonar log with truth\n"
                "           or a ROS map_server occupancy grid\n"
                "  rasterize  write a map_server occupancy grid (YAML + PGM) of a feature map\n"
+               "  move     place a map (and its free space) in another frame: a pose, and a scale applied first\n"
                "  make     write one of the shipped environments (";
     for (const std::string& n : environment_names()) ctx.out << (n == environment_names().front() ? "" : ", ") << n;
     ctx.out << ")\n";
@@ -144,7 +146,8 @@ int map_command(const std::vector<std::string>& args, Context& ctx) {
   }
   if (args[0] == "extract") return map_extract(std::vector<std::string>(args.begin() + 1, args.end()), ctx);
   if (args[0] == "rasterize") return map_rasterize(rest, ctx);
-  throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive, make, extract or rasterize)");
+  if (args[0] == "move") return map_move(rest, ctx);
+  throw UsageError("unknown map subcommand '" + args[0] + "' (expected derive, make, extract, rasterize or move)");
 }
 
 // What `evaluate` prints: the summary as a table or, with --json, as one object.

@@ -1,6 +1,8 @@
 #include "cli/command.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <map>
 #include <ostream>
 
@@ -43,6 +45,23 @@ bool parse(const std::string& usage, po::options_description& desc, const std::v
   apply_config_file(desc, vm);  // --config F: the file's values where the command line gave none
   po::notify(vm);
   return true;
+}
+
+std::vector<double> numbers(const std::string& text, std::size_t n, const char* option) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data() + start, text.data() + comma, v);
+    if (ec != std::errc() || end != text.data() + comma || !std::isfinite(v)) break;
+    out.push_back(v);
+    start = comma + 1;
+  }
+  if (out.size() != n || start != text.size() + 1)
+    throw UsageError(std::string("--") + option + " '" + text + "' must be " + std::to_string(n) +
+                     " comma-separated numbers");
+  return out;
 }
 
 std::string required(const po::variables_map& vm, const char* name) {

@@ -27,6 +27,9 @@ struct Context {
 bool parse(const std::string& usage, boost::program_options::options_description& desc,
            const std::vector<std::string>& args, boost::program_options::variables_map& vm, Context& ctx);
 
+// "a,b,c,..." as exactly n finite numbers; UsageError naming the option otherwise.
+std::vector<double> numbers(const std::string& text, std::size_t n, const char* option);
+
 // The value of a required string option; UsageError naming it when missing.
 std::string required(const boost::program_options::variables_map& vm, const char* name);
 
@@ -36,6 +39,7 @@ int local_map(const std::vector<std::string>& args, Context& ctx);
 int render(const std::vector<std::string>& args, Context& ctx);
 int map_extract(const std::vector<std::string>& args, Context& ctx);    // echoloc map extract
 int map_rasterize(const std::vector<std::string>& args, Context& ctx);  // echoloc map rasterize
+int map_move(const std::vector<std::string>& args, Context& ctx);       // echoloc map move
 // echoloc align --fit-grid G --fit-carmen L: the dense fit of L's laser points (every `every`-th
 // scan) to G's occupied cells from `initial` (relocation/grid_fit.h), rigid and with a scale, as
 // JSON {"rigid": {...}, "scaled": {...}}.

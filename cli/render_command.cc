@@ -4,7 +4,6 @@
 // A local map drawn over the global one comes from a file (--local) or is fused from the
 // segment's own returns (--local-map, local_mapping/local_map.h).
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -23,24 +22,6 @@
 namespace echoloc {
 namespace po = boost::program_options;
 namespace {
-
-// "a,b,c,..." as exactly n finite numbers; UsageError naming the option otherwise.
-std::vector<double> numbers(const std::string& text, std::size_t n, const char* option) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(text.data() + start, text.data() + comma, v);
-    if (ec != std::errc() || end != text.data() + comma || !std::isfinite(v)) break;
-    out.push_back(v);
-    start = comma + 1;
-  }
-  if (out.size() != n || start != text.size() + 1)
-    throw UsageError(std::string("--") + option + " '" + text + "' must be " + std::to_string(n) +
-                     " comma-separated numbers");
-  return out;
-}
 
 // The options of `render` besides the relocation's, bound to rc where they set it.
 po::options_description render_options(RenderConfig& rc) {

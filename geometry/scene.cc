@@ -97,6 +97,7 @@ float rounded_up(double x) {
 // (compressed rows: cell c holds items[start[c] .. start[c+1]) ).
 struct Scene::Index {
   std::vector<Target> targets;
+  Ground ground;
   Eigen::AlignedBox2d bounds;
   double cell = 1.0;
   int nx = 1, ny = 1;
@@ -335,9 +336,10 @@ struct Scene::Index {
   }
 };
 
-Scene::Scene(std::vector<Target> targets) {
+Scene::Scene(std::vector<Target> targets, Ground ground) {
   auto index = std::make_shared<Index>();
   index->targets = std::move(targets);
+  index->ground = std::move(ground);
   index->build();
   for (Target& t : index->targets)
     if (t.is_point() && t.wedge.empty()) index->derive_wedge(t);
@@ -348,6 +350,8 @@ Scene::Scene(std::vector<Target> targets) {
 const std::vector<Target>& Scene::targets() const { return index_->targets; }
 
 Eigen::AlignedBox2d Scene::bounds() const { return index_->bounds; }
+
+const Ground& Scene::ground() const { return index_->ground; }
 
 Prediction Scene::predict(const Pose2& sensor, int target, const SonarModel& model) const {
   const Eigen::Vector2d s = sensor.translation();

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "geometry/ground.h"
 #include "geometry/sonar_model.h"
 
 namespace echoloc {
@@ -18,10 +19,13 @@ class Scene {
   // corner is seen from the sectors under 180 degrees between adjacent walls (inside the room),
   // an edge from the sectors over 180 degrees (the free side of a convex junction). Targets
   // must be finite with positive plane lengths and radii (maps/ validates that).
-  explicit Scene(std::vector<Target> targets);
+  explicit Scene(std::vector<Target> targets, Ground ground = {});
 
   const std::vector<Target>& targets() const;
   Eigen::AlignedBox2d bounds() const;
+  // Where the robot can stand (geometry/ground.h; empty: anywhere), as the map gave it: grown
+  // already by the caller's margin (maps/feature_map.h's make_scene).
+  const Ground& ground() const;
 
   // The full measurement model: target_geometry, Eq. 3.2, range limits and occlusion.
   Prediction predict(const Pose2& sensor, int target, const SonarModel& model) const;

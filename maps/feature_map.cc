@@ -160,6 +160,68 @@ void check_duplicate_planes(const FeatureMap& map, const std::string& source) {
 
 OrderedJson xy(const Eigen::Vector2d& p) { return OrderedJson::array({p.x(), p.y()}); }
 
+// "free_space": {"origin": [x, y, theta], "cell": c, "size": [w, h], "runs": [n0, n1, ...]}:
+// run lengths over the cells in row-major order from the bottom row up, alternating not free
+// and free, starting with not free (n0 may be 0).
+Ground parse_free_space(const Json& j, const std::string& source, const MapLimits& limits) {
+  const Fields f(j, source, "free_space");
+  const std::vector<double> o = f.numbers("origin", 3);
+  for (int i = 0; i < 2; ++i)
+    if (std::abs(o[i]) > limits.max_coordinate)
+      f.fail("\"origin\"[" + std::to_string(i) + "] = " + number_text(o[i]) + " exceeds the coordinate limit of " +
+             number_text(limits.max_coordinate));
+  const double cell = f.number("cell");
+  if (!(cell > 0.0) || cell > limits.max_coordinate) f.fail("\"cell\" must be > 0, got " + number_text(cell));
+  const std::vector<double> size = f.numbers("size", 2);
+  for (const double v : size)
+    if (!(v >= 1.0) || v != std::floor(v) || v > double(limits.max_ground_cells))
+      f.fail("\"size\" must be two positive integers, got " + number_text(v));
+  const auto width = static_cast<std::size_t>(size[0]), height = static_cast<std::size_t>(size[1]);
+  if (width * height > limits.max_ground_cells)
+    f.fail(std::to_string(width) + " x " + std::to_string(height) + " cells, more than the limit of " +
+           std::to_string(limits.max_ground_cells));
+  const Json* runs = f.get("runs");
+  if (!runs) f.fail("\"runs\" is missing");
+  if (!runs->is_array()) f.fail("\"runs\" must be an array, got " + describe(*runs));
+  std::vector<std::uint8_t> free;
+  free.reserve(width * height);
+  std::uint8_t value = 0;
+  for (std::size_t k = 0; k < runs->size(); ++k, value ^= 1) {
+    const Json& r = (*runs)[k];
+    if (!r.is_number_unsigned()) f.fail("\"runs\"[" + std::to_string(k) + "] must be a non-negative integer, got " + describe(r));
+    const auto n = r.get<std::uint64_t>();
+    if (n > width * height - free.size())
+      f.fail("\"runs\" cover more than the " + std::to_string(width * height) + " cells of \"size\"");
+    free.insert(free.end(), static_cast<std::size_t>(n), value);
+  }
+  if (free.size() != width * height)
+    f.fail("\"runs\" cover " + std::to_string(free.size()) + " of the " + std::to_string(width * height) +
+           " cells of \"size\"");
+  return Ground(Pose2{o[0], o[1], o[2]}, cell, static_cast<int>(width), static_cast<int>(height), std::move(free));
+}
+
+OrderedJson free_space_json(const Ground& g) {
+  OrderedJson j;
+  j["origin"] = OrderedJson::array({g.origin().x, g.origin().y, g.origin().theta});
+  j["cell"] = g.cell();
+  j["size"] = OrderedJson::array({g.width(), g.height()});
+  OrderedJson runs = OrderedJson::array();
+  std::uint64_t n = 0;
+  bool value = false;
+  for (int jj = 0; jj < g.height(); ++jj)
+    for (int i = 0; i < g.width(); ++i) {
+      if (g.free(i, jj) != value) {
+        runs.push_back(n);
+        n = 0;
+        value = !value;
+      }
+      ++n;
+    }
+  runs.push_back(n);
+  j["runs"] = std::move(runs);
+  return j;
+}
+
 }  // namespace
 
 FeatureMap parse_map(std::string_view text, const std::string& source, const MapLimits& limits) {
@@ -186,6 +248,7 @@ FeatureMap parse_map(std::string_view text, const std::string& source, const Map
     map.features.push_back(parse_feature((*features)[i], source, i, limits));
   }
   check_duplicate_planes(map, source);
+  if (const Json* free_space = top.get("free_space")) map.free_space = parse_free_space(*free_space, source, limits);
   return map;
 }
 
@@ -222,17 +285,32 @@ std::string to_json(const FeatureMap& map) {
     if (const auto* s = std::get_if<std::string>(&f.id)) j["id"] = *s;
     out += (i == 0 ? "\n    " : ",\n    ") + dump(j);
   }
-  out += "\n  ]\n}\n";
+  out += "\n  ]";
+  if (!map.free_space.empty()) out += ",\n  \"free_space\": " + dump(free_space_json(map.free_space));
+  out += "\n}\n";
   return out;
 }
 
 void write_map(const FeatureMap& map, const std::string& path) { json_support::write_file(path, to_json(map)); }
 
-Scene make_scene(const FeatureMap& map) {
+FeatureMap moved(const FeatureMap& map, const Pose2& pose, double scale) {
+  if (!pose.finite()) throw ConfigError("move: the pose must be finite");
+  if (!(scale > 0.0) || !std::isfinite(scale)) throw ConfigError("move: the scale must be positive and finite");
+  FeatureMap out{map.name, map.features, map.free_space.moved(pose, scale)};
+  for (Feature& f : out.features) {
+    Target& t = f.target;
+    t.a = pose.transform(scale * t.a);
+    if (t.type == TargetType::Plane) t.b = pose.transform(scale * t.b);
+    t.radius *= scale;
+  }
+  return out;
+}
+
+Scene make_scene(const FeatureMap& map, double ground_margin) {
   std::vector<Target> targets;
   targets.reserve(map.features.size());
   for (const Feature& f : map.features) targets.push_back(f.target);
-  return Scene(std::move(targets));
+  return Scene(std::move(targets), map.free_space.grown(ground_margin));
 }
 
 }  // namespace echoloc

@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "geometry/ground.h"
 #include "geometry/scene.h"
 #include "geometry/target.h"
 
@@ -24,6 +25,9 @@ struct Feature {
 struct FeatureMap {
   std::string name;
   std::vector<Feature> features;
+  // Where the robot can stand, when the map knows it (optional key "free_space": an occupancy
+  // grid's free cells); empty otherwise.
+  Ground free_space;
 };
 
 // Limits on what a reader accepts, so absurd input fails fast instead of exhausting memory.
@@ -31,6 +35,7 @@ struct MapLimits {
   std::size_t max_bytes = 64u << 20;  // file size
   std::size_t max_features = 200000;
   double max_coordinate = 1.0e6;  // metres, |x| and |y|
+  std::size_t max_ground_cells = 25'000'000;  // "free_space" raster (as GridLimits::max_cells)
 };
 
 // Parses `text`; `source` names the input in error messages (usually the path).
@@ -39,7 +44,22 @@ FeatureMap read_map(const std::string& path, const MapLimits& limits = {});
 std::string to_json(const FeatureMap& map);
 void write_map(const FeatureMap& map, const std::string& path);
 
-// The scene of the map's targets; scene target i is feature i.
-Scene make_scene(const FeatureMap& map);
+// The map in another frame: every point p goes to pose.transform(scale * p), radii and the free
+// space's cells scale by `scale` (a map placed by `echoloc align`'s pose, and a grid whose
+// stated resolution the data corrected: `echoloc map move`). Throws ConfigError unless pose is
+// finite and scale > 0.
+FeatureMap moved(const FeatureMap& map, const Pose2& pose, double scale = 1.0);
+
+// How far a trial pose may stand from the map's free space and still be tried (the scene's
+// ground is the free space grown by it, geometry/ground.h). 0.5 m: a trial pose comes from two
+// returns before refinement; on the Intel log against its SLAM grid (docs/grids.md) every true
+// pose lies within one cell of a free cell, and a trial pose at the right place lies within
+// 0.2 m of the truth (within r_e of each of its two ranges, the rest along the walls); the
+// margin is that and a wall's thickness on the grid (0.1-0.3 m) with room to spare.
+inline constexpr double kGroundMargin = 0.5;
+
+// The scene of the map's targets; scene target i is feature i. Its ground is the map's free
+// space grown by `ground_margin` (empty if the map has none).
+Scene make_scene(const FeatureMap& map, double ground_margin = kGroundMargin);
 
 }  // namespace echoloc

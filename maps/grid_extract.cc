@@ -274,6 +274,9 @@ GridExtraction extract_grid(const OccupancyGrid& grid, const GridExtractConfig& 
     out.map.features.push_back(std::move(f));
   }
   std::tie(stats.boundary_cells, stats.covered_cells) = boundary_coverage(clean, out.map, grid.resolution);
+  std::vector<std::uint8_t> free(clean.cells.size());  // step 7
+  for (std::size_t k = 0; k < free.size(); ++k) free[k] = clean.cells[k] == Cell::Free ? 1 : 0;
+  out.map.free_space = Ground(clean.origin, clean.resolution, clean.width, clean.height, std::move(free));
   return out;
 }
 
@@ -319,11 +322,17 @@ OccupancyGrid rasterize(const FeatureMap& map, double resolution, double margin,
   grid.height = int(ny);
   grid.resolution = resolution;
   grid.origin = {box.min().x(), box.min().y(), 0.0};
-  const FreeGrid free = free_grid(map, box, resolution, 0.0, walls_closed(map), max_cells);
   grid.cells.assign(std::size_t(grid.width) * grid.height, Cell::Unknown);
-  for (int j = 0; j < grid.height; ++j)
-    for (int i = 0; i < grid.width; ++i)
-      if (free.at(i, j)) grid.cells[std::size_t(j) * grid.width + i] = Cell::Free;
+  if (!map.free_space.empty()) {  // the map's own free space
+    for (int j = 0; j < grid.height; ++j)
+      for (int i = 0; i < grid.width; ++i)
+        if (map.free_space.holds(grid.centre(i, j))) grid.cells[std::size_t(j) * grid.width + i] = Cell::Free;
+  } else {
+    const FreeGrid free = free_grid(map, box, resolution, 0.0, walls_closed(map), max_cells);
+    for (int j = 0; j < grid.height; ++j)
+      for (int i = 0; i < grid.width; ++i)
+        if (free.at(i, j)) grid.cells[std::size_t(j) * grid.width + i] = Cell::Free;
+  }
   const double half = 0.5 * resolution;
   for (const Feature& f : map.features) {
     const Target& t = f.target;

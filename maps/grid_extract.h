@@ -28,6 +28,8 @@
 //     dropped.
 //  6. Coverage: the occupied cells beside a free cell (4-neighbours: the boundary a wall should
 //     explain) whose centre lies within one cell (resolution) of a plane or a cylinder's circle.
+//  7. Free space: the free cells (after step 1) go with the map (FeatureMap::free_space), the
+//     ground the robot can stand on; unknown and occupied cells are not.
 #include <cstddef>
 #include <numbers>
 
@@ -83,9 +85,10 @@ std::pair<std::size_t, std::size_t> boundary_coverage(const OccupancyGrid& grid,
 // The grid of a feature map (`echoloc map rasterize`): cells of side `resolution` over the
 // map's box grown by `margin`; a cell is occupied if its centre lies behind a one-sided plane by
 // 0 to 1 cell (so the free side sees the cells' face within half a cell of the wall), within half
-// a cell of a two-sided plane, or inside a cylinder grown by half a cell; free if it
-// is in the map's free space (maps/free_space.h: inside the walls if they close, else every
-// cell not occupied), unknown otherwise. Throws ConfigError for a non-positive resolution or
+// a cell of a two-sided plane, or inside a cylinder grown by half a cell; else free if its
+// centre is in the map's free space (the map's own, FeatureMap::free_space, if it has one; else
+// maps/free_space.h: inside the walls if they close, else every cell not occupied), unknown
+// otherwise. Throws ConfigError for a non-positive resolution or
 // more than max_cells cells.
 OccupancyGrid rasterize(const FeatureMap& map, double resolution, double margin = 1.0,
                         std::size_t max_cells = GridLimits{}.max_cells);

@@ -188,13 +188,16 @@ class Tracker {
       h.fit.push(u, config_.fit_frames);
       h.history.push_back({k, prior, u.posterior});
     }
-    // Merge hypotheses that agree (the better keeps its history), drop the inconsistent and
-    // those far behind, keep the strongest few.
+    // Merge hypotheses that agree (the better keeps its history), drop the inconsistent, those
+    // far behind and those the odometry carried off the map's free ground (through a wall, or
+    // onto ground the map never saw), keep the strongest few.
     best_first();
+    const Ground& ground = relocator_.relocator().scene().ground();
     std::vector<int> kept;
     for (int id : alive_) {
       const Hypothesis& h = pool_[id];
       if (h.fit.sum() < -2.0 * config_.fit_margin) continue;
+      if (!ground.holds(h.belief().pose.translation())) continue;
       if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
       const auto same = std::find_if(kept.begin(), kept.end(), [&](int o) {
         return same_place(pool_[o].belief().pose, h.belief().pose, config_);

@@ -74,6 +74,9 @@ void Matcher::candidates(const PlacedPose& robot, const Echo& e, const HeadingIn
 
 bool Matcher::feasible(const PlacedPose& robot, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,
                        std::vector<Match>& matches) const {
+  // The robot stands on the map's free ground (grown by kGroundMargin); a map without free
+  // space holds every position.
+  if (!scene_.ground().holds(robot.P)) return false;
   Candidate c1, c2;
   if (!candidate(robot, e1, t1, h, c1)) return false;
   HeadingInterval h1 = h;

@@ -29,8 +29,9 @@ class Matcher {
   Matcher(const Scene& scene, const RelocationConfig& config)
       : scene_(scene), config_(config), widest_half_(0.5 * config.sensor.widest_cone()) {}
 
-  // Step 2: is the trial pose feasible for its generating pairings e1:t1 and e2:t2? Each
-  // target must be on its reflecting side (free side, segment, wedge), at range R within r_e,
+  // Step 2: is the trial pose feasible for its generating pairings e1:t1 and e2:t2? The robot
+  // must stand on the scene's ground (geometry/ground.h: the map's free space, if it has one).
+  // Each target must be on its reflecting side (free side, segment, wedge), at range R within r_e,
   // in the cone (Eq. 3.2) for a common heading (h becomes the interval of such headings), and
   // not occluded. On success `matches` holds the two pairings.
   bool feasible(const PlacedPose& robot, const Echo& e1, int t1, const Echo& e2, int t2, HeadingInterval& h,

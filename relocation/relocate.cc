@@ -257,6 +257,9 @@ struct Relocator::Search {
       matches = std::move(rematched);
       if (static_cast<int>(matches.size()) < solutions.needed()) return;
     }
+    // Pruning: a refined pose off the map's free ground is no place the robot can be (a seed or
+    // a trial pose that refinement carried through a wall).
+    if (!relocator.scene_.ground().holds(refined.pose.translation())) return;
     Solution s;
     s.pose = refined.pose;
     s.matches = static_cast<int>(matches.size());

@@ -51,10 +51,19 @@ MclMap::MclMap(const FeatureMap& map, const MclMapConfig& config) : config_(conf
   if (scene_.targets().size() > std::size_t(kMaxTargets - 1))
     throw ConfigError("mcl: the expected-range table holds at most " + std::to_string(kMaxTargets - 1) + " targets");
 
-  // Free space inside the wall polygons; if the walls do not close (a map extracted from
-  // scans), the cells clear of them but within open_reach of one (where a scan saw them from).
+  // The map's own free space where it has one (an occupancy grid's free cells), clear of the
+  // walls; else free space inside the wall polygons; if the walls do not close (a map extracted
+  // from scans), the cells clear of them but within open_reach of one (where a scan saw them
+  // from).
   const Eigen::AlignedBox2d box = scene_.bounds();
-  if (walls_closed(map)) {
+  if (!map.free_space.empty()) {
+    grid_ = free_grid(map, box, c.cell, c.robot_radius, false);
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        auto& f = grid_.free[std::size_t(j) * grid_.nx + i];
+        f = f && map.free_space.holds(grid_.centre(i, j));
+      }
+  } else if (walls_closed(map)) {
     grid_ = free_grid(map, box, c.cell, c.robot_radius);
   } else {
     grid_ = free_grid(map, box, c.cell, c.robot_radius, false);

@@ -3,9 +3,10 @@
 // likelihood costs a table look-up per sonar instead of a ray cast:
 //
 //  - where the robot can be: a grid of cells whose centres keep `robot_radius` from every wall
-//    and cylinder inside the map's closed wall polygons (maps/free_space.h's rule; if the walls
-//    do not close, as in a map extracted from scans, the free cells are those clear of the walls
-//    but within open_reach of one);
+//    and cylinder, and lie in the map's free space if it carries one (an occupancy grid's free
+//    cells, FeatureMap::free_space), else inside the map's closed wall polygons
+//    (maps/free_space.h's rule; if the walls do not close, as in a map extracted from scans,
+//    the free cells are those clear of the walls but within open_reach of one);
 //  - what each sonar would hear: for every cell a sensor can be in (within sensor_reach of a
 //    free cell) and every heading bin, the target of the first echo a sensor at the cell centre
 //    pointing at the bin centre receives under the relocator's measurement model: the nearest

@@ -49,8 +49,26 @@ TEST(GridCli, RasterizeThenExtract) {
     EXPECT_TRUE(j.contains(key)) << key << " in " << r.out;
   EXPECT_EQ(j["cylinders"], 4);  // the gallery's four pillars
   EXPECT_GE(j["coverage"].get<double>(), 0.95);
-  EXPECT_EQ(read_map(map).features.size(), j["features"].get<std::size_t>());
+  const FeatureMap extracted = read_map(map);
+  EXPECT_EQ(extracted.features.size(), j["features"].get<std::size_t>());
+  EXPECT_EQ(extracted.free_space.free_cells(), jw["free"].get<std::size_t>());  // the grid's free cells
   EXPECT_TRUE(fs::exists(svg));
+
+  // map move: the map and its free space placed by a pose and a scale, as align's answer.
+  const std::string placed = scratch("museum placed.json").string();
+  const ProcessOutcome m = run({"map", "move", "--map", map, "--pose", "3,-2,0.5", "--scale", "1.01", "--out", placed});
+  ASSERT_EQ(m.code, 0) << m;
+  const nlohmann::json jm = nlohmann::json::parse(m.out);
+  EXPECT_EQ(jm["features"], j["features"]);
+  EXPECT_EQ(jm["free_space"], true);
+  const FeatureMap after = read_map(placed);
+  const Pose2 pose{3.0, -2.0, 0.5};
+  ASSERT_EQ(after.features.size(), extracted.features.size());
+  for (std::size_t i = 0; i < after.features.size(); ++i)
+    EXPECT_LT((after.features[i].target.a - pose.transform(1.01 * extracted.features[i].target.a)).norm(), 1e-9) << i;
+  EXPECT_NEAR(after.free_space.cell(), 1.01 * extracted.free_space.cell(), 1e-12);
+  const Eigen::Vector2d c = extracted.free_space.centre(40, 40);
+  EXPECT_EQ(after.free_space.holds(pose.transform(1.01 * c)), extracted.free_space.holds(c));
 }
 
 TEST(GridCli, BadUsage) {
@@ -61,6 +79,10 @@ TEST(GridCli, BadUsage) {
            {{"map", "rasterize", "--map", map, "--resolution", "0", "--out", scratch("x.yaml").string()},
             "--resolution"},
            {{"map", "rasterize", "--map", map, "--resolution", "0.05"}, "--out"},
+           {{"map", "move", "--map", map, "--pose", "1,2", "--out", scratch("x.json").string()}, "--pose"},
+           {{"map", "move", "--map", map, "--pose", "1,2,0", "--scale", "0", "--out", scratch("x.json").string()},
+            "--scale"},
+           {{"map", "move", "--map", map, "--pose", "1,2,0"}, "--out"},
        }) {
     testing::expect_failure(run(args), 2, mentions);
   }

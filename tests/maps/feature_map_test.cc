@@ -350,5 +350,31 @@ TEST(FeatureMap, MakeSceneKeepsFeatureOrder) {
   }
 }
 
+TEST(FeatureMap, CarriesItsFreeSpaceThroughJsonAndIntoTheScene) {
+  FeatureMap map = read_map(kData + "/good-map.json");
+  // A 7 x 5 raster of 0.5 m cells, turned by 30 deg, free in a checkerboard with a free row.
+  std::vector<std::uint8_t> free(35);
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 7; ++i) free[std::size_t(j) * 7 + i] = j == 2 || (i + j) % 2 == 0;
+  map.free_space = Ground(Pose2{1.0, -2.0, 0.5236}, 0.5, 7, 5, free);
+  const std::string text = to_json(map);
+  const FeatureMap again = parse_map(text, "canonical");
+  expect_same(map, again);
+  EXPECT_EQ(to_json(again), text);
+  ASSERT_FALSE(again.free_space.empty());
+  EXPECT_EQ(again.free_space.width(), 7);
+  EXPECT_EQ(again.free_space.height(), 5);
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(again.free_space.free(i, j), free[std::size_t(j) * 7 + i] != 0) << i << "," << j;
+  EXPECT_EQ(again.free_space.free_cells(), map.free_space.free_cells());
+  // The scene holds the free space grown by the margin: a blocked cell's centre between free
+  // cells is held, a point 2 m outside the raster is not; without free space, everything is.
+  const Scene scene = make_scene(again, 0.5);
+  EXPECT_TRUE(scene.ground().holds(again.free_space.centre(1, 0)));
+  EXPECT_FALSE(again.free_space.holds(again.free_space.centre(1, 0)));
+  EXPECT_FALSE(scene.ground().holds(again.free_space.centre(3, 2) + Eigen::Vector2d(0.0, 100.0)));
+  EXPECT_TRUE(make_scene(read_map(kData + "/good-map.json")).ground().holds(Eigen::Vector2d(1e5, 1e5)));
+}
+
 }  // namespace
 }  // namespace echoloc

@@ -212,5 +212,37 @@ TEST(GridRoundTrip, EnvironmentWallsComeBackWithinOneCell) {
   }
 }
 
+// The grid's free cells go with the extracted map (step 7) and come back out of rasterize: a
+// map of one room read from a grid that saw only part of the room free keeps that part, not
+// the room its walls close.
+TEST(GridRoundTrip, FreeSpaceGoesWithTheMapAndBackToTheGrid) {
+  const FeatureMap box = make_environment("box").map;
+  OccupancyGrid grid = rasterize(box, 0.05);
+  std::size_t known_free = 0;
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i) {
+      Cell& c = grid.cells[std::size_t(j) * grid.width + i];
+      if (c == Cell::Free && i > grid.width / 2 && j > grid.height / 2) c = Cell::Unknown;  // never seen
+      known_free += c == Cell::Free;
+    }
+  const GridExtraction ex = extract_grid(grid);
+  const Ground& g = ex.map.free_space;
+  ASSERT_FALSE(g.empty());
+  EXPECT_EQ(g.free_cells(), known_free);
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i)
+      EXPECT_EQ(g.holds(grid.centre(i, j)), grid.at(i, j) == Cell::Free) << i << "," << j;
+  const OccupancyGrid back = rasterize(ex.map, 0.05);
+  std::size_t agree = 0, free_back = 0;
+  for (int j = 0; j < back.height; ++j)
+    for (int i = 0; i < back.width; ++i) {
+      if (back.at(i, j) != Cell::Free) continue;
+      ++free_back;
+      agree += g.holds(back.centre(i, j));
+    }
+  EXPECT_EQ(agree, free_back);  // nothing the grid did not call free
+  EXPECT_GE(double(free_back), 0.9 * double(known_free));
+}
+
 }  // namespace
 }  // namespace echoloc

@@ -3,6 +3,7 @@
 // and a new one forms where it was put; a real drive's floors; bad logs.
 #include "pipeline/track.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -16,6 +17,7 @@
 #include "data/trajectory.h"
 #include "evaluation/track_score.h"
 #include "geometry/errors.h"
+#include "maps/free_space.h"
 #include "support/datasets.h"
 
 namespace echoloc {
@@ -101,6 +103,40 @@ TEST(Track, ALockedFramesSigmaIncludesTheMapsOwnError) {
     EXPECT_GE(f.sigma->y(), config.beam.map_sigma) << "frame " << f.frame;
   }
   EXPECT_GT(locked, 60);
+}
+
+// Ground the map does not call free is never locked: building1's map given free space only
+// west of a line the drive crosses (as a map whose SLAM never saw the rest). While the robot is
+// further east than the ground margin, every hypothesis near it has been dropped, so no frame
+// there may be locked; west of the line the drive still locks, and nothing is locked wrong.
+TEST(Track, GroundTheMapNeverSawIsNeverLocked) {
+  testing::Dataset d = testing::shipped_dataset("building1", "drive");
+  const SonarLog log = random_drive(d.map, "building1", 11);
+  std::vector<double> xs;
+  for (const Frame& f : log.frames) xs.push_back(f.truth->x);
+  std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+  const double cut = xs[xs.size() / 2];
+  const Eigen::AlignedBox2d box = make_scene(d.map).bounds();
+  FreeGrid grid = free_grid(d.map, box, 0.1, 0.0, walls_closed(d.map));
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i)
+      if (grid.centre(i, j).x() > cut) grid.free[std::size_t(j) * grid.nx + i] = 0;
+  d.map.free_space = Ground(Pose2{grid.origin.x(), grid.origin.y(), 0.0}, grid.cell, grid.nx, grid.ny, grid.free);
+  RelocationConfig config = d.config;
+  config.threads = 1;
+  const SegmentRelocator relocator(d.map, config);
+  const TrackResult r = track(relocator, log, 0, static_cast<int>(log.frames.size()) - 1, TrackConfig{});
+  int west = 0, west_locked = 0, east_locked = 0, east = 0;
+  for (const TrackFrame& f : r.frames) {
+    const double x = log.frames[f.frame].truth->x;
+    const bool locked = f.status == TrackStatus::Locked;
+    if (x < cut) west += 1, west_locked += locked;
+    if (x > cut + kGroundMargin + 0.2) east += 1, east_locked += locked;
+  }
+  EXPECT_GT(east, 20);
+  EXPECT_EQ(east_locked, 0);
+  EXPECT_GT(west_locked, west / 2);
+  EXPECT_EQ(score_track(r, log, 0.0).false_locks, 0);
 }
 
 TEST(Track, AKidnappedRobotsLockEndsAndANewOneFormsWhereItWasPut) {

@@ -51,16 +51,8 @@ TEST(GridFit, RecoversTransformAndScale) {
 FeatureMap moved(const FeatureMap& map, const Pose2& by, double scale, double drop, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  FeatureMap out{map.name, {}};
-  const auto move = [&](const Eigen::Vector2d& p) { return by.transform(scale * p); };
-  for (const Feature& f : map.features) {
-    if (u(rng) < drop) continue;
-    Feature g = f;
-    g.target.a = move(f.target.a);
-    g.target.b = move(f.target.b);
-    g.target.radius *= scale;
-    out.features.push_back(g);
-  }
+  FeatureMap out = echoloc::moved(map, by, scale);
+  std::erase_if(out.features, [&](const Feature&) { return u(rng) < drop; });
   return out;
 }
 

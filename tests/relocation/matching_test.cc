@@ -415,6 +415,39 @@ TEST(SolutionSet, DeltaInASymmetricRectangle) {
   }
 }
 
+// Pruning by the map's free ground (geometry/ground.h): the same rectangle, but the map's free
+// space is only its left half (as a SLAM grid that saw the right half as furniture or never saw
+// it). The twin stands on the right, more than the ground margin away: it is no longer a place
+// the robot can be, and the truth is the only answer; without the ground both are kept.
+TEST(SolutionSet, ATwinOffTheMapsFreeGroundIsPruned) {
+  const double w = 5.0, h = 3.5;
+  testing::TestScene ts = testing::rectangle_room(w, h);
+  const Scene open = make_scene(ts.map);
+  const double cell = 0.1;
+  const int nx = 25, ny = 35;  // x in [0, 2.5), y in [0, 3.5)
+  ts.map.free_space = Ground(Pose2{}, cell, nx, ny, std::vector<std::uint8_t>(std::size_t(nx) * ny, 1));
+  const Scene grounded = make_scene(ts.map);
+  const std::vector<Pose2> ring = ring_b21();
+  SimulatorConfig sim;
+  sim.dropout = 0.1;
+  RelocationConfig config;
+  config.threads = 1;
+  std::mt19937_64 rng(2718);
+  std::uniform_real_distribution<double> x(0.5, 1.9), y(0.5, 3.0), theta(-kPi, kPi);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Pose2 truth{x(rng), y(rng), theta(rng)};
+    const auto obs = scan_observations(ring, simulate_scan(open, ring, truth, sim, rng));
+    const RelocationResult both = Relocator(open, config).relocate(obs);
+    EXPECT_TRUE(has_pose(both, truth)) << "trial " << trial;
+    EXPECT_TRUE(has_pose(both, twin(truth, w, h))) << "trial " << trial;
+    const RelocationResult one = Relocator(grounded, config).relocate(obs);
+    EXPECT_TRUE(has_pose(one, truth)) << "trial " << trial;
+    for (const Solution& s : one.solutions) EXPECT_LT(s.pose.x, 2.5 + kGroundMargin) << "trial " << trial;
+    EXPECT_FALSE(has_pose(one, twin(truth, w, h))) << "trial " << trial;
+    EXPECT_LT(one.stats.feasible_poses, both.stats.feasible_poses) << "trial " << trial;
+  }
+}
+
 // The same rectangle with a thin pillar that one or two sonars hear: its twin pose explains
 // all returns but those, so Delta = 0 prunes it and Delta = 2 keeps it.
 TEST(SolutionSet, DeltaTwoKeepsANearlyAsGoodTwin) {

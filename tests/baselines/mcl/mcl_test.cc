@@ -202,6 +202,29 @@ TEST(MclMap, OpenWallsLeaveTheCellsClearOfThemFree) {
   EXPECT_FALSE(table.expected_range(Pose2{3.0, 1.0, 0.0}).has_value());  // along the walls: no echo
 }
 
+// A map that carries its free space (an occupancy grid's free cells): the robot can be only
+// there, clear of the walls, and the uniform start draws only from there.
+TEST(MclMap, AMapsOwnFreeSpaceIsWhereTheRobotCanBe) {
+  FeatureMap open{"open",
+                  {{Target::plane(V(0, 0), V(6, 0)), {}},
+                   {Target::plane(V(0, 2), V(6, 2)), {}},
+                   {Target::plane(V(0, -6), V(6, -6)), {}}}};
+  // Free: the strip between the first two walls, x in [0, 4) (0.1 m cells from (0, 0)).
+  open.free_space = Ground(Pose2{}, 0.1, 40, 20, std::vector<std::uint8_t>(800, 1));
+  MclMapConfig c;
+  c.min_range = 0.15;
+  const MclMap table(open, c);
+  EXPECT_TRUE(table.free(V(3.0, 1.0)));
+  EXPECT_FALSE(table.free(V(5.0, 1.0)));   // beyond the map's free space
+  EXPECT_FALSE(table.free(V(3.0, 0.1)));   // within robot_radius of a wall
+  EXPECT_FALSE(table.free(V(3.0, -1.0)));  // behind a wall, where the open-map rule would allow it
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 500; ++k) {
+    const Pose2 p = table.sample_free_pose(rng);
+    ASSERT_TRUE(open.free_space.holds(p.translation())) << p.x << ", " << p.y;
+  }
+}
+
 using testing::l_room_drive;
 MclConfig drive_config(const SonarLog& log) { return testing::l_room_mcl_config(log); }
 
