@@ -1,16 +1,20 @@
 #pragma once
-// Where the robot can stand: the map's free space as a raster of cells (free or not), carried
-// with a map that knows it (an occupancy grid's free cells, `echoloc map extract --grid`). A
-// pose whose position is off this ground is impossible (inside a wall, outside the building) or
-// on ground the map never saw; the search prunes such trial poses in step 2 (relocation/
-// matching.h), the tracker drops hypotheses that drive off it, and the MCL baseline draws its
-// uniform start from it. An empty Ground (a map without free space) holds every point.
+// Where the robot can stand: the map's free space as a raster of cells, each free, occupied or
+// unknown, carried with a map that knows it (an occupancy grid's cells, `echoloc map extract
+// --grid`; the cells a laser log's beams crossed and ended in, `map extract --carmen`).
+//
+//  - A pose on free ground (a free cell, or within the margin of one: grown()) is a place the
+//    robot can be. The search prunes trial poses off it in step 2 (relocation/matching.h).
+//  - A pose reached from free ground through an occupied cell went through a wall: the tracker
+//    drops such a hypothesis (pipeline/track.h).
+//  - A pose reached without crossing one, on unknown cells, is on ground the map never saw:
+//    the map can neither confirm nor refute it, so the tracker keeps it without evidence.
+//  - The MCL baseline draws its uniform start from the free cells.
+// An empty Ground (a map without free space) holds every point.
 //
 // Cell (i, j) is the square [i, i + 1) x [j, j + 1) times `cell` in the raster's frame, whose
 // pose in the map frame is `origin` (as an occupancy grid's; yaw allowed), row-major from the
-// bottom row up. `grown(margin)` marks every cell within `margin` of a free cell free too: the
-// tolerance a trial pose needs (it is computed from two returns before any refinement, and a
-// robot's centre stands near walls the grid draws a cell thick).
+// bottom row up; points outside the raster are unknown.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -21,32 +25,40 @@
 
 namespace echoloc {
 
+enum class GroundCell : std::uint8_t { Unknown = 0, Free = 1, Occupied = 2 };
+
 class Ground {
  public:
   Ground() = default;
   // Throws ConfigError for a non-positive or non-finite cell, a non-finite origin, negative
-  // sizes, or `free` not of width * height entries.
-  Ground(const Pose2& origin, double cell, int width, int height, std::vector<std::uint8_t> free);
+  // sizes, or `cells` not of width * height entries.
+  Ground(const Pose2& origin, double cell, int width, int height, std::vector<GroundCell> cells);
 
   bool empty() const { return width_ == 0 || height_ == 0; }
-  // True for an empty Ground; otherwise true if p (map frame) lies in a free cell.
+  // True for an empty Ground; otherwise true if p (map frame) lies in a free cell, or within
+  // the margin of one once grown().
   bool holds(const Eigen::Vector2d& p) const;
+  // The cell p lies in (Unknown outside the raster; Free everywhere for an empty Ground).
+  GroundCell at(const Eigen::Vector2d& p) const;
+  // True if the segment a -> b enters an occupied cell (b's own cell included; false for an
+  // empty Ground): a grid walk (Amanatides and Woo) over the cells it crosses.
+  bool crosses_wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
 
   const Pose2& origin() const { return origin_; }
   double cell() const { return cell_; }
   int width() const { return width_; }
   int height() const { return height_; }
-  bool free(int i, int j) const {
-    return i >= 0 && j >= 0 && i < width_ && j < height_ && free_[std::size_t(j) * width_ + i] != 0;
+  GroundCell state(int i, int j) const {
+    return i >= 0 && j >= 0 && i < width_ && j < height_ ? cells_[std::size_t(j) * width_ + i] : GroundCell::Unknown;
   }
   std::size_t free_cells() const;
   // The centre of cell (i, j) in the map frame.
   Eigen::Vector2d centre(int i, int j) const;
 
-  // Every cell whose centre lies within `margin` of a free cell's centre made free (a two-pass
-  // 3-4 chamfer distance, within 6 % of the Euclidean distance; margin 0 returns a copy). The
-  // raster grows by the margin on every side, so points just outside it are held too. Throws
-  // ConfigError for a negative or non-finite margin.
+  // The same cells, with every point within `margin` of a free cell's centre held too (a
+  // two-pass 3-4 chamfer distance, within 8 % of the Euclidean distance; 0: the free cells
+  // only). The raster grows by the margin on every side (with unknown cells), so points just
+  // outside it are held too. Throws ConfigError for a negative or non-finite margin.
   Ground grown(double margin) const;
 
   // The same ground in another frame: every point p goes to pose.transform(scale * p) (a map
@@ -54,10 +66,17 @@ class Ground {
   Ground moved(const Pose2& pose, double scale = 1.0) const;
 
  private:
+  bool held(int i, int j) const {
+    return i >= 0 && j >= 0 && i < width_ && j < height_ && held_[std::size_t(j) * width_ + i] != 0;
+  }
+  // p in the raster's cell units.
+  Eigen::Vector2d local(const Eigen::Vector2d& p) const { return origin_.inverse_transform(p) / cell_; }
+
   Pose2 origin_;
   double cell_ = 1.0;
   int width_ = 0, height_ = 0;
-  std::vector<std::uint8_t> free_;  // 1 = free
+  std::vector<GroundCell> cells_;
+  std::vector<std::uint8_t> held_;  // 1: free, or within the margin of a free cell
 };
 
 }  // namespace echoloc

@@ -160,9 +160,9 @@ void check_duplicate_planes(const FeatureMap& map, const std::string& source) {
 
 OrderedJson xy(const Eigen::Vector2d& p) { return OrderedJson::array({p.x(), p.y()}); }
 
-// "free_space": {"origin": [x, y, theta], "cell": c, "size": [w, h], "runs": [n0, n1, ...]}:
-// run lengths over the cells in row-major order from the bottom row up, alternating not free
-// and free, starting with not free (n0 may be 0).
+// "free_space": {"origin": [x, y, theta], "cell": c, "size": [w, h], "runs": [[s, n], ...]}: the
+// cells in row-major order from the bottom row up, as runs of n cells of state s (0 unknown,
+// 1 free, 2 occupied).
 Ground parse_free_space(const Json& j, const std::string& source, const MapLimits& limits) {
   const Fields f(j, source, "free_space");
   const std::vector<double> o = f.numbers("origin", 3);
@@ -183,21 +183,22 @@ Ground parse_free_space(const Json& j, const std::string& source, const MapLimit
   const Json* runs = f.get("runs");
   if (!runs) f.fail("\"runs\" is missing");
   if (!runs->is_array()) f.fail("\"runs\" must be an array, got " + describe(*runs));
-  std::vector<std::uint8_t> free;
-  free.reserve(width * height);
-  std::uint8_t value = 0;
-  for (std::size_t k = 0; k < runs->size(); ++k, value ^= 1) {
+  std::vector<GroundCell> cells;
+  cells.reserve(width * height);
+  for (std::size_t k = 0; k < runs->size(); ++k) {
     const Json& r = (*runs)[k];
-    if (!r.is_number_unsigned()) f.fail("\"runs\"[" + std::to_string(k) + "] must be a non-negative integer, got " + describe(r));
-    const auto n = r.get<std::uint64_t>();
-    if (n > width * height - free.size())
+    const std::string name = "\"runs\"[" + std::to_string(k) + "]";
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number_unsigned() || !r[1].is_number_unsigned() || r[0].get<std::uint64_t>() > 2)
+      f.fail(name + " must be [state, count] (state 0 unknown, 1 free, 2 occupied; count >= 0), got " + describe(r));
+    const auto n = r[1].get<std::uint64_t>();
+    if (n > width * height - cells.size())
       f.fail("\"runs\" cover more than the " + std::to_string(width * height) + " cells of \"size\"");
-    free.insert(free.end(), static_cast<std::size_t>(n), value);
+    cells.insert(cells.end(), static_cast<std::size_t>(n), static_cast<GroundCell>(r[0].get<std::uint64_t>()));
   }
-  if (free.size() != width * height)
-    f.fail("\"runs\" cover " + std::to_string(free.size()) + " of the " + std::to_string(width * height) +
+  if (cells.size() != width * height)
+    f.fail("\"runs\" cover " + std::to_string(cells.size()) + " of the " + std::to_string(width * height) +
            " cells of \"size\"");
-  return Ground(Pose2{o[0], o[1], o[2]}, cell, static_cast<int>(width), static_cast<int>(height), std::move(free));
+  return Ground(Pose2{o[0], o[1], o[2]}, cell, static_cast<int>(width), static_cast<int>(height), std::move(cells));
 }
 
 OrderedJson free_space_json(const Ground& g) {
@@ -207,17 +208,17 @@ OrderedJson free_space_json(const Ground& g) {
   j["size"] = OrderedJson::array({g.width(), g.height()});
   OrderedJson runs = OrderedJson::array();
   std::uint64_t n = 0;
-  bool value = false;
+  GroundCell value = g.state(0, 0);
   for (int jj = 0; jj < g.height(); ++jj)
     for (int i = 0; i < g.width(); ++i) {
-      if (g.free(i, jj) != value) {
-        runs.push_back(n);
+      if (g.state(i, jj) != value) {
+        runs.push_back(OrderedJson::array({int(value), n}));
         n = 0;
-        value = !value;
+        value = g.state(i, jj);
       }
       ++n;
     }
-  runs.push_back(n);
+  runs.push_back(OrderedJson::array({int(value), n}));
   j["runs"] = std::move(runs);
   return j;
 }

@@ -274,9 +274,12 @@ GridExtraction extract_grid(const OccupancyGrid& grid, const GridExtractConfig& 
     out.map.features.push_back(std::move(f));
   }
   std::tie(stats.boundary_cells, stats.covered_cells) = boundary_coverage(clean, out.map, grid.resolution);
-  std::vector<std::uint8_t> free(clean.cells.size());  // step 7
-  for (std::size_t k = 0; k < free.size(); ++k) free[k] = clean.cells[k] == Cell::Free ? 1 : 0;
-  out.map.free_space = Ground(clean.origin, clean.resolution, clean.width, clean.height, std::move(free));
+  std::vector<GroundCell> cells(clean.cells.size());  // step 7
+  for (std::size_t k = 0; k < cells.size(); ++k)
+    cells[k] = clean.cells[k] == Cell::Free       ? GroundCell::Free
+               : clean.cells[k] == Cell::Occupied ? GroundCell::Occupied
+                                                  : GroundCell::Unknown;
+  out.map.free_space = Ground(clean.origin, clean.resolution, clean.width, clean.height, std::move(cells));
   return out;
 }
 

@@ -28,8 +28,9 @@
 //     dropped.
 //  6. Coverage: the occupied cells beside a free cell (4-neighbours: the boundary a wall should
 //     explain) whose centre lies within one cell (resolution) of a plane or a cylinder's circle.
-//  7. Free space: the free cells (after step 1) go with the map (FeatureMap::free_space), the
-//     ground the robot can stand on; unknown and occupied cells are not.
+//  7. Free space: the cells (after step 1) go with the map (FeatureMap::free_space): free, the
+//     ground the robot can stand on; occupied, walls it cannot pass; unknown, ground the map
+//     never saw.
 #include <cstddef>
 #include <numbers>
 

@@ -58,6 +58,10 @@ struct Hypothesis {
   int confirmed = 0;  // later searches that found it again
   RecentFit fit;      // its last fit_frames frames
   std::vector<Step> history;
+  // The map's ground (geometry/ground.h): the last position it reached without crossing a wall
+  // (on a free cell, or off the map), and whether it now stands where the map never saw.
+  Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
+  bool off_map = false;
   const PoseBelief& belief() const { return history.back().posterior; }
 };
 
@@ -174,30 +178,50 @@ class Tracker {
     return {prior, update(relocator_.relocator().scene(), prior, returns_of(log_, to, ranges), config_.beam)};
   }
 
-  // Moves every live hypothesis to frame k and lets frame k's returns score and update it.
+  // Moves every live hypothesis to frame k and lets frame k's returns score and update it. On
+  // a map with free space (geometry/ground.h), a hypothesis the odometry carries through a wall
+  // is dropped, and one carried onto ground the map never saw goes on by odometry alone: the
+  // map can neither confirm nor refute it there, so it is scored as well as the best hypothesis
+  // the map can score (it can be neither out-scored nor locked until it is back).
   void advance(int k) {
     const Pose2 delta = odometry_step(log_, k - 1, k);
     std::vector<double> ranges;
     const FrameReturns frame = returns_of(log_, k, ranges);
+    const Ground& ground = relocator_.relocator().scene().ground();
+    std::vector<int> moved, off_map;
+    double best_on_map = -std::numeric_limits<double>::infinity();
     for (int id : alive_) {
       Hypothesis& h = pool_[id];
       const PoseBelief prior = predict(h.belief(), delta, config_.odometry);
+      const Eigen::Vector2d p = prior.pose.translation();
+      if (!ground.holds(p)) {
+        if (ground.crosses_wall(h.anchor, p)) continue;  // through a wall: no place it can be
+        h.off_map = true;
+        h.anchor = p;
+        h.history.push_back({k, prior, prior});
+        off_map.push_back(id);
+        moved.push_back(id);
+        continue;
+      }
       const FrameUpdate u = update(relocator_.relocator().scene(), prior, frame, config_.beam);
       ++stats_.updates;
+      h.off_map = false;
+      if (ground.at(p) == GroundCell::Free) h.anchor = p;
       h.score += u.log_likelihood;
+      best_on_map = std::max(best_on_map, u.log_likelihood);
       h.fit.push(u, config_.fit_frames);
       h.history.push_back({k, prior, u.posterior});
+      moved.push_back(id);
     }
-    // Merge hypotheses that agree (the better keeps its history), drop the inconsistent, those
-    // far behind and those the odometry carried off the map's free ground (through a wall, or
-    // onto ground the map never saw), keep the strongest few.
+    for (int id : off_map) pool_[id].score += std::isfinite(best_on_map) ? best_on_map : 0.0;
+    alive_ = std::move(moved);
+    // Merge hypotheses that agree (the better keeps its history), drop the inconsistent and
+    // those far behind, keep the strongest few.
     best_first();
-    const Ground& ground = relocator_.relocator().scene().ground();
     std::vector<int> kept;
     for (int id : alive_) {
       const Hypothesis& h = pool_[id];
       if (h.fit.sum() < -2.0 * config_.fit_margin) continue;
-      if (!ground.holds(h.belief().pose.translation())) continue;
       if (!kept.empty() && h.score < pool_[kept.front()].score - config_.prune_margin) continue;
       const auto same = std::find_if(kept.begin(), kept.end(), [&](int o) {
         return same_place(pool_[o].belief().pose, h.belief().pose, config_);
@@ -231,6 +255,7 @@ class Tracker {
       t.history.push_back({j, prior, u.posterior});
     }
     t.score = pool_[alive_.front()].score - config_.birth_penalty;  // as any hypothesis born later
+    t.anchor = t.belief().pose.translation();
     pool_.push_back(std::move(t));
     alive_.push_back(pool_.back().id);
     best_first();
@@ -262,6 +287,7 @@ class Tracker {
       b.pose = s.pose;
       b.cov = seed_cov();
       h.history.push_back({k, b, b});
+      h.anchor = b.pose.translation();
       pool_.push_back(std::move(h));
       alive_.push_back(pool_.back().id);
       ++taken;
@@ -288,7 +314,8 @@ class Tracker {
         locked_before &&
         (locked_by_[i - 1] == b.id || same_place(pool_[locked_by_[i - 1]].belief().pose, b.belief().pose, config_));
     const double margin = was_this ? config_.unlock_margin : config_.lock_margin;
-    const bool consistent = b.fit.sum() >= -config_.fit_margin;
+    // Off the map, only the odometry speaks for it: not a lock.
+    const bool consistent = b.fit.sum() >= -config_.fit_margin && !b.off_map;
     const bool locks =
         consistent && sure(b.belief(), config_) && b.score - rival >= margin && (was_this || b.confirmed >= 1);
     status_[i] = locks ? TrackStatus::Locked : TrackStatus::Ambiguous;

@@ -17,9 +17,9 @@ namespace {
 
 // One free cell in the middle of a 41 x 41 raster of 0.1 m cells at `origin`.
 Ground one_cell(const Pose2& origin) {
-  std::vector<std::uint8_t> free(41 * 41, 0);
-  free[20 * 41 + 20] = 1;
-  return Ground(origin, 0.1, 41, 41, free);
+  std::vector<GroundCell> cells(41 * 41, GroundCell::Unknown);
+  cells[20 * 41 + 20] = GroundCell::Free;
+  return Ground(origin, 0.1, 41, 41, cells);
 }
 
 TEST(Ground, AnEmptyGroundHoldsEveryPoint) {
@@ -72,12 +72,47 @@ TEST(Ground, MovesWithItsMap) {
   EXPECT_NEAR((m.centre(20, 20) - pose.transform(g.centre(20, 20))).norm(), 0.0, 1e-12);
 }
 
+// A 20 x 10 raster of 0.1 m cells: free, with an occupied wall at column 10 and unknown cells
+// from column 15 on.
+Ground walled() {
+  std::vector<GroundCell> cells(200, GroundCell::Free);
+  for (int j = 0; j < 10; ++j) {
+    cells[std::size_t(j) * 20 + 10] = GroundCell::Occupied;
+    for (int i = 15; i < 20; ++i) cells[std::size_t(j) * 20 + i] = GroundCell::Unknown;
+  }
+  return Ground(Pose2{}, 0.1, 20, 10, cells);
+}
+
+TEST(Ground, TellsWallsFromGroundItNeverSaw) {
+  const Ground g = walled();
+  EXPECT_EQ(g.at({0.55, 0.5}), GroundCell::Free);
+  EXPECT_EQ(g.at({1.05, 0.5}), GroundCell::Occupied);
+  EXPECT_EQ(g.at({1.75, 0.5}), GroundCell::Unknown);
+  EXPECT_EQ(g.at({-1.0, 0.5}), GroundCell::Unknown);  // outside the raster
+  EXPECT_EQ(Ground().at({5.0, 5.0}), GroundCell::Free);
+  EXPECT_TRUE(g.crosses_wall({0.55, 0.5}, {1.35, 0.55}));   // through the wall
+  EXPECT_TRUE(g.crosses_wall({1.35, 0.05}, {0.55, 0.95}));  // back, diagonally
+  EXPECT_TRUE(g.crosses_wall({0.55, 0.5}, {1.02, 0.5}));    // ending in it
+  EXPECT_FALSE(g.crosses_wall({0.15, 0.15}, {0.95, 0.85}));  // beside it
+  EXPECT_FALSE(g.crosses_wall({1.15, 0.5}, {1.95, 0.9}));    // onto unknown ground, no wall between
+  EXPECT_FALSE(g.crosses_wall({0.5, 0.5}, {0.5, 0.5}));
+  EXPECT_FALSE(Ground().crosses_wall({0.0, 0.0}, {10.0, 10.0}));
+  // Growing holds points near free cells, whatever lies there, and keeps every cell's state.
+  const Ground grown = g.grown(0.3);
+  EXPECT_TRUE(grown.holds({1.05, 0.5}));
+  EXPECT_TRUE(grown.holds({1.65, 0.5}));
+  EXPECT_FALSE(grown.holds({1.95, 0.5}));
+  EXPECT_EQ(grown.at({1.05, 0.5}), GroundCell::Occupied);
+  EXPECT_EQ(grown.at({1.95, 0.5}), GroundCell::Unknown);
+  EXPECT_TRUE(grown.crosses_wall({0.55, 0.5}, {1.35, 0.55}));
+}
+
 TEST(Ground, RefusesBadRasters) {
-  EXPECT_THROW(Ground(Pose2{}, 0.0, 2, 2, std::vector<std::uint8_t>(4)), ConfigError);
-  EXPECT_THROW(Ground(Pose2{}, std::nan(""), 2, 2, std::vector<std::uint8_t>(4)), ConfigError);
-  EXPECT_THROW(Ground(Pose2{std::nan(""), 0.0, 0.0}, 0.1, 2, 2, std::vector<std::uint8_t>(4)), ConfigError);
-  EXPECT_THROW(Ground(Pose2{}, 0.1, -1, 2, std::vector<std::uint8_t>(4)), ConfigError);
-  EXPECT_THROW(Ground(Pose2{}, 0.1, 2, 2, std::vector<std::uint8_t>(3)), ConfigError);
+  EXPECT_THROW(Ground(Pose2{}, 0.0, 2, 2, std::vector<GroundCell>(4)), ConfigError);
+  EXPECT_THROW(Ground(Pose2{}, std::nan(""), 2, 2, std::vector<GroundCell>(4)), ConfigError);
+  EXPECT_THROW(Ground(Pose2{std::nan(""), 0.0, 0.0}, 0.1, 2, 2, std::vector<GroundCell>(4)), ConfigError);
+  EXPECT_THROW(Ground(Pose2{}, 0.1, -1, 2, std::vector<GroundCell>(4)), ConfigError);
+  EXPECT_THROW(Ground(Pose2{}, 0.1, 2, 2, std::vector<GroundCell>(3)), ConfigError);
 }
 
 }  // namespace

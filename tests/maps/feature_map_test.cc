@@ -352,11 +352,15 @@ TEST(FeatureMap, MakeSceneKeepsFeatureOrder) {
 
 TEST(FeatureMap, CarriesItsFreeSpaceThroughJsonAndIntoTheScene) {
   FeatureMap map = read_map(kData + "/good-map.json");
-  // A 7 x 5 raster of 0.5 m cells, turned by 30 deg, free in a checkerboard with a free row.
-  std::vector<std::uint8_t> free(35);
+  // A 7 x 5 raster of 0.5 m cells, turned by 30 deg: a free row, the rest a checkerboard of
+  // free and occupied or unknown cells.
+  std::vector<GroundCell> cells(35);
   for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 7; ++i) free[std::size_t(j) * 7 + i] = j == 2 || (i + j) % 2 == 0;
-  map.free_space = Ground(Pose2{1.0, -2.0, 0.5236}, 0.5, 7, 5, free);
+    for (int i = 0; i < 7; ++i)
+      cells[std::size_t(j) * 7 + i] = j == 2 || (i + j) % 2 == 0 ? GroundCell::Free
+                                      : i % 3 == 0               ? GroundCell::Occupied
+                                                                 : GroundCell::Unknown;
+  map.free_space = Ground(Pose2{1.0, -2.0, 0.5236}, 0.5, 7, 5, cells);
   const std::string text = to_json(map);
   const FeatureMap again = parse_map(text, "canonical");
   expect_same(map, again);
@@ -365,7 +369,7 @@ TEST(FeatureMap, CarriesItsFreeSpaceThroughJsonAndIntoTheScene) {
   EXPECT_EQ(again.free_space.width(), 7);
   EXPECT_EQ(again.free_space.height(), 5);
   for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 7; ++i) EXPECT_EQ(again.free_space.free(i, j), free[std::size_t(j) * 7 + i] != 0) << i << "," << j;
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(again.free_space.state(i, j), cells[std::size_t(j) * 7 + i]) << i << "," << j;
   EXPECT_EQ(again.free_space.free_cells(), map.free_space.free_cells());
   // The scene holds the free space grown by the margin: a blocked cell's centre between free
   // cells is held, a point 2 m outside the raster is not; without free space, everything is.

@@ -425,7 +425,7 @@ TEST(SolutionSet, ATwinOffTheMapsFreeGroundIsPruned) {
   const Scene open = make_scene(ts.map);
   const double cell = 0.1;
   const int nx = 25, ny = 35;  // x in [0, 2.5), y in [0, 3.5)
-  ts.map.free_space = Ground(Pose2{}, cell, nx, ny, std::vector<std::uint8_t>(std::size_t(nx) * ny, 1));
+  ts.map.free_space = Ground(Pose2{}, cell, nx, ny, std::vector<GroundCell>(std::size_t(nx) * ny, GroundCell::Free));
   const Scene grounded = make_scene(ts.map);
   const std::vector<Pose2> ring = ring_b21();
   SimulatorConfig sim;

@@ -210,7 +210,7 @@ TEST(MclMap, AMapsOwnFreeSpaceIsWhereTheRobotCanBe) {
                    {Target::plane(V(0, 2), V(6, 2)), {}},
                    {Target::plane(V(0, -6), V(6, -6)), {}}}};
   // Free: the strip between the first two walls, x in [0, 4) (0.1 m cells from (0, 0)).
-  open.free_space = Ground(Pose2{}, 0.1, 40, 20, std::vector<std::uint8_t>(800, 1));
+  open.free_space = Ground(Pose2{}, 0.1, 40, 20, std::vector<GroundCell>(800, GroundCell::Free));
   MclMapConfig c;
   c.min_range = 0.15;
   const MclMap table(open, c);
