@@ -15,7 +15,6 @@
 #include "data/sonar_log.h"
 #include "maps/extract.h"
 #include "maps/grid_extract.h"
-#include "maps/seen_ground.h"
 #include "report/map_svg.h"
 
 namespace echoloc {
@@ -142,7 +141,6 @@ nlohmann::ordered_json figures(const Extraction& ex, const ExtractConfig& c, con
                            {"cylinders_merged", s.cylinders_merged},
                            {"features", ex.map.features.size()}};
   count_types(ex.map, j);
-  if (!ex.map.free_space.empty()) j["free_cells"] = ex.map.free_space.free_cells();
   j["fit_distance"] = c.fit_distance;
   j["explained"] = s.explained_fraction();
   j["elapsed_ms"] = ms;
@@ -228,7 +226,6 @@ int map_extract(const std::vector<std::string>& args, Context& ctx) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   ex.map.name = vm.count("name") ? vm["name"].as<std::string>() : std::filesystem::path(in_path).filename().string();
   if (ex.map.features.empty()) throw InputError(in_path + ": no wall or cylinder survived extraction (too few scans?)");
-  if (vm.count("carmen")) ex.map.free_space = seen_ground(scans);  // the ground the laser saw
   write_map(ex.map, out_path);
   if (vm.count("svg")) {
     const std::string svg_path = vm["svg"].as<std::string>();

@@ -1,7 +1,7 @@
 #pragma once
 // Where the robot can stand: the map's free space as a raster of cells, each free, occupied or
 // unknown, carried with a map that knows it (an occupancy grid's cells, `echoloc map extract
-// --grid`; the cells a laser log's beams crossed and ended in, `map extract --carmen`).
+// --grid`).
 //
 //  - A pose on free ground (a free cell, or within the margin of one: grown()) is a place the
 //    robot can be. The search prunes trial poses off it in step 2 (relocation/matching.h).

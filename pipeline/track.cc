@@ -181,8 +181,10 @@ class Tracker {
   // Moves every live hypothesis to frame k and lets frame k's returns score and update it. On
   // a map with free space (geometry/ground.h), a hypothesis the odometry carries through a wall
   // is dropped, and one carried onto ground the map never saw goes on by odometry alone: the
-  // map can neither confirm nor refute it there, so it is scored as well as the best hypothesis
-  // the map can score (it can be neither out-scored nor locked until it is back).
+  // map can neither confirm nor refute it there, so it is scored as the best hypothesis the map
+  // can score is, and it is not locked until it is back: a look-alike of the right place stays
+  // a rival while the right place is off the map. (Keeping instead the fit it had on the map, a
+  // look-alike 7 m away locked 65 of 240 frames wrong in tests/pipeline/track_test.cc.)
   void advance(int k) {
     const Pose2 delta = odometry_step(log_, k - 1, k);
     std::vector<double> ranges;
