@@ -5,13 +5,18 @@
 //     hypotheses = predict(hypotheses, odometry k-1 -> k)     // relocation/tracking.h
 //     for each hypothesis h:                                  // steps 3-4 around h's pose:
 //       h.score += update(h, returns of k).log_likelihood     //   match, score, refine
+//                                                             // (on a map with free space:
+//                                                             //   through a wall, h goes; on
+//                                                             //   unknown ground, h is carried
+//                                                             //   by odometry, scored as the best)
 //     merge(hypotheses); prune(hypotheses)                    // agreeing ones merge; weak and
 //                                                             //   inconsistent ones go
 //     if locked and the best fits less than the right place would (at most once a window):
 //       hypotheses += the best's wide twin                    // re-tracked over the window from a seed's spread
 //     if that, or not locked and (the best explains too little, or W frames since the last search):
 //       hypotheses += segment_relocation(frames k-W+1..k)     // the search: pipeline/segment_relocation.h
-//     status k = locked     if the best leads every rival by lock_margin and explains its frames
+//     status k = locked     if the best leads every rival by lock_margin, explains its frames
+//                           and stands on the map's ground
 //                ambiguous  if hypotheses remain
 //                lost       otherwise
 //   smooth: every stretch of locked frames takes its hypothesis's RTS-smoothed history, and

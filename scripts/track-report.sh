@@ -132,6 +132,13 @@ $(cat "$tmp/mcl.md")
 - **Lock** when the best hypothesis leads every rival by 12 nats (it holds down to 6), explains its last frames
   (6 frames not 8 nats below "all clutter": at the true poses of the real logs one 6-frame window in 1941 falls below
   -6.5) and a second, independent search has found it again. A hypothesis born later starts 6 nats below the best.
+- **The map's ground** (a map with \`free_space\`, such as one extracted from an occupancy grid; geometry/ground.h):
+  a hypothesis the odometry carries through an occupied cell is dropped, and one that reaches unknown ground without
+  crossing a wall goes on by odometry alone, scored as well as the best hypothesis the map can score (the map can
+  neither confirm nor refute it) and never locked there. On building1's drive with a map of its west half only, the
+  look-alikes 7 m back locked 70 of 240 frames wrong without it and none with it
+  (\`Track.GroundTheMapNeverSawIsNeverLocked\`). The maps of this page have no free space; laser-derived free space
+  for the later visits was measured and dropped (docs/grids.md).
 - **Smoothing, offline**: every stretch locked by one hypothesis gives that hypothesis's Rauch-Tung-Striebel smoothed
   history over the stretch, and before the stretch the hypothesis is tracked back along the odometry from its smoothed
   belief at the lock (the same update, frames in reverse) as far as its returns fit as the right place's would (the
