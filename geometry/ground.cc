@@ -46,7 +46,28 @@ GroundCell Ground::at(const Eigen::Vector2d& p) const {
 
 bool Ground::crosses_wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
   if (empty()) return false;
-  return !walk_cells(local(a), local(b), [&](int i, int j) { return state(i, j) != GroundCell::Occupied; });
+  // Walls lie inside the raster: the segment is clipped to it first (Liang and Barsky), so a
+  // far or non-finite end costs nothing and casts nothing out of range.
+  const Eigen::Vector2d p = local(a), d = local(b) - p;
+  double t0 = 0.0, t1 = 1.0;
+  const double lo[2] = {0.0, 0.0}, hi[2] = {double(width_), double(height_)};
+  for (int k = 0; k < 2; ++k) {
+    if (!std::isfinite(p[k]) || !std::isfinite(d[k])) return false;
+    if (d[k] == 0.0) {
+      if (p[k] < lo[k] || p[k] >= hi[k]) return false;
+      continue;
+    }
+    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return false;
+  // Just inside the raster at either end (a clipped end lies on its boundary).
+  const auto inside = [&](const Eigen::Vector2d& q) -> Eigen::Vector2d {
+    return {std::clamp(q.x(), 0.0, width_ - 1e-9), std::clamp(q.y(), 0.0, height_ - 1e-9)};
+  };
+  return !walk_cells(inside(p + t0 * d), inside(p + t1 * d), [&](int i, int j) { return state(i, j) != GroundCell::Occupied; });
 }
 
 std::size_t Ground::free_cells() const {
@@ -59,15 +80,11 @@ Ground Ground::grown(double margin) const {
   if (!(margin >= 0.0) || !std::isfinite(margin)) throw ConfigError("ground: margin must be non-negative and finite");
   if (empty()) return *this;
   // Chamfer distances in thirds of a cell: 3 along an axis, 4 along a diagonal.
-  const int pad = static_cast<int>(std::ceil(margin / cell_));
-  const int w = width_ + 2 * pad, h = height_ + 2 * pad;
-  std::vector<GroundCell> cells(std::size_t(w) * h, GroundCell::Unknown);
-  for (int j = 0; j < height_; ++j)
-    std::copy_n(cells_.begin() + std::ptrdiff_t(j) * width_, width_, cells.begin() + std::ptrdiff_t(j + pad) * w + pad);
+  const int w = width_, h = height_;
   constexpr int kFar = std::numeric_limits<int>::max() / 2;
-  std::vector<int> d(cells.size(), kFar);
-  for (std::size_t k = 0; k < cells.size(); ++k)
-    if (cells[k] == GroundCell::Free) d[k] = 0;
+  std::vector<int> d(cells_.size(), kFar);
+  for (std::size_t k = 0; k < cells_.size(); ++k)
+    if (cells_[k] == GroundCell::Free) d[k] = 0;
   auto at = [&](int i, int j) -> int& { return d[std::size_t(j) * w + i]; };
   auto relax = [&](int i, int j, int di, int dj, int step) {
     const int a = i + di, b = j + dj;
@@ -78,7 +95,7 @@ Ground Ground::grown(double margin) const {
   for (int j = h - 1; j >= 0; --j)
     for (int i = w - 1; i >= 0; --i) relax(i, j, 1, 0, 3), relax(i, j, 0, 1, 3), relax(i, j, 1, 1, 4), relax(i, j, -1, 1, 4);
   const double limit = 3.0 * margin / cell_;
-  Ground out(origin_.compose(Pose2{-pad * cell_, -pad * cell_, 0.0}), cell_, w, h, std::move(cells));
+  Ground out = *this;
   for (std::size_t k = 0; k < d.size(); ++k) out.held_[k] = d[k] <= limit ? 1 : 0;
   return out;
 }

@@ -55,10 +55,10 @@ class Ground {
   // The centre of cell (i, j) in the map frame.
   Eigen::Vector2d centre(int i, int j) const;
 
-  // The same cells, with every point within `margin` of a free cell's centre held too (a
-  // two-pass 3-4 chamfer distance, within 8 % of the Euclidean distance; 0: the free cells
-  // only). The raster grows by the margin on every side (with unknown cells), so points just
-  // outside it are held too. Throws ConfigError for a negative or non-finite margin.
+  // The same cells, with every cell whose centre lies within `margin` of a free cell's centre
+  // held too (a two-pass 3-4 chamfer distance, within 8 % of the Euclidean distance; 0: the
+  // free cells only). Points outside the raster stay off the ground. Throws ConfigError for a
+  // negative or non-finite margin.
   Ground grown(double margin) const;
 
   // The same ground in another frame: every point p goes to pose.transform(scale * p) (a map

@@ -97,6 +97,12 @@ TEST(Ground, TellsWallsFromGroundItNeverSaw) {
   EXPECT_FALSE(g.crosses_wall({1.15, 0.5}, {1.95, 0.9}));    // onto unknown ground, no wall between
   EXPECT_FALSE(g.crosses_wall({0.5, 0.5}, {0.5, 0.5}));
   EXPECT_FALSE(Ground().crosses_wall({0.0, 0.0}, {10.0, 10.0}));
+  // Ends outside the raster: clipped to it, far or not finite.
+  EXPECT_TRUE(g.crosses_wall({-5.0, 0.5}, {5.0, 0.5}));
+  EXPECT_TRUE(g.crosses_wall({1e6, 0.5}, {-1e6, 0.5}));
+  (void)g.crosses_wall({1e300, 0.5}, {-1e300, 0.5});  // no cast out of range, no walk of 1e301 cells
+  EXPECT_FALSE(g.crosses_wall({-5.0, 3.0}, {5.0, 3.0}));  // above it
+  EXPECT_FALSE(g.crosses_wall({std::nan(""), 0.5}, {5.0, 0.5}));
   // Growing holds points near free cells, whatever lies there, and keeps every cell's state.
   const Ground grown = g.grown(0.3);
   EXPECT_TRUE(grown.holds({1.05, 0.5}));
