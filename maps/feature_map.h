@@ -52,10 +52,11 @@ FeatureMap moved(const FeatureMap& map, const Pose2& pose, double scale = 1.0);
 
 // How far a trial pose may stand from the map's free space and still be tried (the scene's
 // ground is the free space grown by it, geometry/ground.h). 0.5 m: a trial pose comes from two
-// returns before refinement; on the Intel log against its SLAM grid (docs/grids.md) every true
-// pose lies within one cell of a free cell, and a trial pose at the right place lies within
-// 0.2 m of the truth (within r_e of each of its two ranges, the rest along the walls); the
-// margin is that and a wall's thickness on the grid (0.1-0.3 m) with room to spare.
+// returns before refinement, so it may lie a range tolerance or two off the robot, and a grid
+// draws a wall a few cells thick; the robot's own true poses on the real Intel and CSAIL grids
+// lie in a free cell in 99-100 % of the frames and within 0.13 m of one in all of them
+// (docs/grid-relocation.md). The relocation's answers on those grids are the same as without
+// free space, so the margin does not cut the right place away.
 inline constexpr double kGroundMargin = 0.5;
 
 // The scene of the map's targets; scene target i is feature i. Its ground is the map's free
