@@ -2,7 +2,8 @@
 // (relocation/grid_fit.h) recovers a known transform and scale, and map-vs-map alignment with
 // pair_features (relocation/align.h) places a whole-building map (the shipped Intel laser map,
 // 860 features) in a copy of itself moved and scaled by 1 %, or moved with 10 % of its features
-// dropped, completely and within seconds.
+// dropped, completely and within seconds; and the Intel lab's real SLAM grid lands where the
+// log's own laser points put it.
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "data/sonar_log.h"
 #include "maps/environments.h"
 #include "maps/feature_map.h"
 #include "maps/grid_extract.h"
@@ -91,6 +93,38 @@ TEST(BuildingScaleAlignment, CompleteFastAndRight) {
     EXPECT_LT((fewer.solutions.front().pose.transform(there) - best.pose.transform(there)).norm(), 0.02);
     (void)seconds;
   }
+}
+
+// A floor on real data: the feature map extracted from the Intel lab's SLAM grid (another
+// mapper's drawing of the building, maps/real/intel_grid.json), rescaled by the resolution the
+// data give, lands where an independent dense fit of the Intel log's laser points to the grid's
+// occupied cells puts it, within 0.10 m and 1 deg at the grid's centre; and the log's true poses
+// stand on its free space there. The reference, from `echoloc align --map
+// maps/real/intel_real.json --local maps/real/intel_grid.json --fit-grid
+// ../shared/data/grids/intel/intel.yaml --fit-carmen data/real/raw/intel-corrected.log.gz`
+// (its "scaled" fit; docs/grid-relocation.md): resolution 0.050485 m for the stated 0.05,
+// pose (-22.0909, -24.3560, -0.218881). Measured: 0.045 m and 0.09 deg.
+TEST(BuildingScaleAlignment, TheIntelGridLandsWhereTheLogsLaserPointsPutIt) {
+  const std::string root = ECHOLOC_SOURCE_DIR;
+  const FeatureMap laser = read_map(root + "/maps/real/intel_real.json");
+  const double scale = 0.05048451974123308 / 0.05;
+  const FeatureMap grid = moved(read_map(root + "/maps/real/intel_grid.json"), Pose2{}, scale);
+  ASSERT_FALSE(grid.free_space.empty());
+  AlignConfig c;
+  c.pair_features = 30;
+  const RelocationResult r = align(laser, grid, c);
+  EXPECT_TRUE(r.complete);
+  ASSERT_FALSE(r.solutions.empty());
+  const Pose2 got = r.solutions.front().pose, want{-22.090865574574373, -24.35599964330386, -0.21888102860148997};
+  const Eigen::Vector2d centre = scale * Eigen::Vector2d(888 * 0.05 / 2, 848 * 0.05 / 2);
+  EXPECT_LT((got.transform(centre) - want.transform(centre)).norm(), 0.10);
+  EXPECT_LT(std::abs(wrap_angle(got.theta - want.theta)), 1.0 * kDeg);
+  EXPECT_GT(r.solutions.front().matches, 200);
+  const Ground ground = moved(grid, got).free_space.grown(kGroundMargin);
+  const SonarLog log = read_log(root + "/data/real/intel-sonar.json");
+  int off = 0;
+  for (const Frame& f : log.frames) off += !ground.holds(f.truth->translation());
+  EXPECT_EQ(off, 0);
 }
 
 }  // namespace
