@@ -6,6 +6,7 @@
 
 #include "cli/command.h"
 #include "maps/feature_map.h"
+#include "maps/json_support.h"
 
 namespace echoloc {
 namespace po = boost::program_options;
@@ -25,7 +26,9 @@ int map_move(const std::vector<std::string>& args, Context& ctx) {
   const std::vector<double> p = numbers(required(vm, "pose"), 3, "pose");
   const std::string out = required(vm, "out");
   const FeatureMap map = moved(read_map(required(vm, "map")), Pose2{p[0], p[1], p[2]}, scale);
-  write_map(map, out);
+  const std::string text = to_json(map);
+  (void)parse_map(text, out);  // what it writes must read back (coordinate limits): else one line, nothing written
+  json_support::write_file(out, text);
   nlohmann::ordered_json j{{"map", out},
                            {"features", map.features.size()},
                            {"pose", {p[0], p[1], p[2]}},

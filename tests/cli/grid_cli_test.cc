@@ -86,6 +86,11 @@ TEST(GridCli, BadUsage) {
        }) {
     testing::expect_failure(run(args), 2, mentions);
   }
+  // A pose that carries the map beyond the coordinate limit: one line, exit 1, nothing written.
+  const std::string far = scratch("far.json").string();
+  testing::expect_failure(run({"map", "move", "--map", map, "--pose", "2e6,0,0", "--out", far}), 1,
+                          "exceeds the coordinate limit");
+  EXPECT_FALSE(fs::exists(far));
 }
 
 }  // namespace
