@@ -1,10 +1,10 @@
 #!/bin/bash
-# Regenerates docs/grid-relocation.md: the real Intel and CSAIL occupancy grids (../shared/data/
-# grids, made by other people's SLAM) extracted, placed in their log's frame by `echoloc align`
-# against the laser-extracted map (checked against a dense fit of the log's laser points), moved
-# there by `echoloc map move`, and the shipped pseudo-sonar relocated (windows of 10) and tracked
-# (the whole drive) against them, beside the laser map and beside the same grid map without its
-# free space. Takes about 6 minutes on one core.
+# Regenerates docs/grid-relocation.md from the occupancy grids of ../shared/data/grids (made by
+# other people's SLAM): each grid's extraction figures; then the real Intel and CSAIL grids placed
+# in their log's frame by `echoloc align` against the laser-extracted map (checked against a dense
+# fit of the log's laser points), moved there by `echoloc map move`, and the shipped pseudo-sonar
+# relocated (windows of 10) and tracked (the whole drive) against them, beside the laser map and
+# beside the same grid map without its free space. Takes about 7 minutes on one core.
 #   scripts/grids-report.sh [build/bin/echoloc]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +26,25 @@ tracked() {  # map log -> "coverage | within 0.25 m / 10 deg | false-lock frames
   "$bin" evaluate --track --map "$1" --log "$2" --threads 1 --json > "$tmp/t.json"
   json "$tmp/t.json" "'%.1f %% | %.1f %% | %d | %.0f s' % (100 * j['coverage'], 100 * j['within_0.25m_10deg'], j['false_locks'], j['cpu_ms'] / 1000)"
 }
+
+# Extraction of every grid, with the defaults and with shorter, less often seen walls accepted.
+cpu() {  # runs "$@" with its stdout into $tmp/run.json; prints its CPU seconds (user + sys)
+  local TIMEFORMAT='%U %S' t
+  t=$( { time "$@" > "$tmp/run.json"; } 2>&1 )
+  awk '{printf "%.2f", $1 + $2}' <<< "$t"
+}
+extraction=""
+furniture=""
+for pair in willow-2010-02-18:willow-2010-02-18/willow-2010-02-18-0.10.yaml willow-full:willow-full-0.05/willow-full-0.05.yaml \
+            stata-basement:stata-basement/stata_basement.yaml intel:intel/intel.yaml; do
+  name=${pair%%:*} yaml=$grids/${pair#*:}
+  seconds=$(cpu "$bin" map extract --grid "$yaml" --out "$tmp/x.json")
+  extraction+="| $name | $(json "$tmp/run.json" "'%d x %d, %g m | %d | %d | %d (%d, %d, %d, %d) | %.0f %% | ' % (j['grid'][0], j['grid'][1], j['resolution'], j['cells']['occupied'], j['scans'], j['features'], j['planes'], j['corners'], j['edges'], j['cylinders'], 100 * j['coverage'])")$seconds s | $(json "$tmp/run.json" "'%.0f MB' % j['peak_mb']") |
+"
+  seconds=$(cpu "$bin" map extract --grid "$yaml" --out "$tmp/x.json" --min-scans 2 --min-wall-length 0.2)
+  furniture+="| $name | $(json "$tmp/run.json" "'%.0f %% | %d | ' % (100 * j['coverage'], j['features'])")$seconds s |
+"
+done
 
 registration=""
 relocation=""
@@ -117,16 +136,30 @@ PY
 done
 
 cat > docs/grid-relocation.md <<DOC
-# Relocating on someone else's SLAM grid
+# Occupancy grids made by other people's SLAM: extraction, registration, relocation
 
-Made by \`scripts/grids-report.sh\` (do not edit by hand). The Intel and CSAIL grids of
-../shared/data/grids come without an origin and with an assumed 0.05 m resolution. Each is
-extracted (\`echoloc map extract --grid\`), rescaled by the resolution a dense fit of the log's laser
-points finds (\`align --fit-grid G --fit-carmen L\`, its \`scaled\` fit), aligned with the map the
+Made by \`scripts/grids-report.sh\` (do not edit by hand; the design is argued in docs/grids.md).
+The Intel and CSAIL grids of ../shared/data/grids come without an origin and with an assumed
+0.05 m resolution. Each is extracted (\`echoloc map extract --grid\`), rescaled by the
+resolution a dense fit of the log's laser points finds (\`align --fit-grid G --fit-carmen L\`, its \`scaled\` fit), aligned with the map the
 log's own laser gives (\`echoloc align --map maps/real/NAME_real.json --local GRIDMAP\`) and moved
 there (\`echoloc map move --pose X,Y,THETA [--scale S]\`). The map keeps the grid's cells as its free
 space (docs/FORMATS.md, \`free_space\`).
 
+## Extraction
+
+\`echoloc map extract --grid G.yaml --out M.json\`: CPU time, peak resident memory (\`peak_mb\`),
+coverage the share of occupied cells beside a free cell within one cell of a plane or a
+cylinder's circle (docs/grids.md).
+
+| grid | cells, resolution | occupied | laser poses | features (planes, corners, edges, cylinders) | coverage | CPU | peak |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+$extraction
+The same with shorter and less often seen walls accepted (\`--min-scans 2 --min-wall-length 0.2\`):
+
+| grid | coverage | features | CPU |
+| --- | --- | --- | --- |
+$furniture
 ## Registration
 
 The alignment is checked, at the stated resolution, against the rigid dense fit, at the grid's
