@@ -141,7 +141,9 @@ TEST(Track, GroundTheMapNeverSawIsNeverLocked) {
     const bool locked = f.status == TrackStatus::Locked;
     if (x < cut - 2.0) west_frames += 1, west_locked += locked;
     if (x > cut + 2.0) east_frames += 1, east_locked += locked;
-    if (locked) EXPECT_TRUE(ground.holds(f.pose->translation())) << "frame " << f.frame;
+    if (locked) {
+      EXPECT_TRUE(ground.holds(f.pose->translation())) << "frame " << f.frame;
+    }
   }
   EXPECT_GT(east_frames, 20);
   EXPECT_GT(west_locked, west_frames / 2);
