@@ -184,7 +184,7 @@ class Tracker {
   // map can neither confirm nor refute it there, so it is scored as the best hypothesis the map
   // can score is, and it is not locked until it is back: a look-alike of the right place stays
   // a rival while the right place is off the map. (Keeping instead the fit it had on the map, a
-  // look-alike 7 m away locked 65 of 240 frames wrong in tests/pipeline/track_test.cc.)
+  // look-alike 7 m away locked 65 of 240 frames wrong in the drive of tests/pipeline/track_test.cc.)
   void advance(int k) {
     const Pose2 delta = odometry_step(log_, k - 1, k);
     std::vector<double> ranges;

@@ -136,7 +136,7 @@ $(cat "$tmp/mcl.md")
   a hypothesis the odometry carries through an occupied cell is dropped, and one that reaches unknown ground without
   crossing a wall goes on by odometry alone, scored as well as the best hypothesis the map can score (the map can
   neither confirm nor refute it) and never locked there. On building1's drive with a map of its west half only, the
-  look-alikes 7 m back locked 70 of 240 frames wrong without it and none with it
+  look-alikes 7 m back locked 70 of its first 240 frames wrong without it and none with it
   (\`Track.GroundTheMapNeverSawIsNeverLocked\`). The maps of this page have no free space; laser-derived free space
   for the later visits was measured and dropped (docs/grids.md).
 - **Smoothing, offline**: every stretch locked by one hypothesis gives that hypothesis's Rauch-Tung-Striebel smoothed

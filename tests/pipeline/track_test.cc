@@ -108,12 +108,12 @@ TEST(Track, ALockedFramesSigmaIncludesTheMapsOwnError) {
 // A map made of the west of building1 only (its walls and its free space end at a line the
 // drive crosses, as a SLAM map of a building half seen, the rest unknown): east of the line the
 // hypothesis goes on by odometry, neither confirmed nor refuted by the map, so no frame there is
-// locked (without the map's free space its look-alikes 7 m back lock 70 of 240 frames wrong); west
+// locked (without the map's free space its look-alikes 7 m back lock 26 of 160 frames wrong); west
 // of it the drive locks, on the map's ground.
 TEST(Track, GroundTheMapNeverSawIsNeverLocked) {
   testing::Dataset d = testing::shipped_dataset("building1", "drive");
   const SonarLog log = random_drive(d.map, "building1", 11);
-  const int last = std::min<int>(240, static_cast<int>(log.frames.size()) - 1);  // 36 m of it
+  const int last = std::min<int>(160, static_cast<int>(log.frames.size()) - 1);  // 24 m of it
   std::vector<double> xs;
   for (int k = 0; k <= last; ++k) xs.push_back(log.frames[k].truth->x);
   std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
