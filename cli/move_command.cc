@@ -2,6 +2,8 @@
 // scale (maps/feature_map.h's moved): an occupancy grid's map put in a log's frame by the pose
 // `echoloc align` found, its stated resolution corrected by the scale the data gave. Prints one
 // JSON line.
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
