@@ -2,9 +2,8 @@
 // (relocation/grid_fit.h) recovers a known transform and scale, and map-vs-map alignment with
 // pair_features (relocation/align.h) places a whole-building map (the shipped Intel laser map,
 // 860 features) in a copy of itself moved and scaled by 1 %, or moved with 10 % of its features
-// dropped, completely and within seconds; and the Intel lab's real SLAM grid lands where the
-// log's own laser points put it.
-#include <chrono>
+// dropped, completely (its time is a benchmark: tests/bench/align_bench.cc); and the Intel
+// lab's real SLAM grid lands where the log's own laser points put it.
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -72,9 +71,7 @@ TEST(BuildingScaleAlignment, CompleteFastAndRight) {
     const FeatureMap local = moved(global, k.by, k.scale, k.drop, 5);
     AlignConfig c;
     c.pair_features = 30;
-    const auto started = std::chrono::steady_clock::now();
     const RelocationResult r = align(global, local, c);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     EXPECT_TRUE(r.complete);
     ASSERT_FALSE(r.solutions.empty());
     const Solution& best = r.solutions.front();
@@ -83,15 +80,11 @@ TEST(BuildingScaleAlignment, CompleteFastAndRight) {
     const Eigen::Vector2d there = k.by.transform(k.scale * centre);
     EXPECT_LT((best.pose.transform(there) - centre).norm(), k.scale == 1.0 ? 0.02 : 0.3);
     EXPECT_NEAR(wrap_angle(best.pose.theta + k.by.theta), 0.0, 0.3 * kDeg);
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-    EXPECT_LT(seconds, 10.0);
-#endif
     // Fewer generators give the same answer.
     c.pair_features = 15;
     const RelocationResult fewer = align(global, local, c);
     ASSERT_FALSE(fewer.solutions.empty());
     EXPECT_LT((fewer.solutions.front().pose.transform(there) - best.pose.transform(there)).norm(), 0.02);
-    (void)seconds;
   }
 }
 
