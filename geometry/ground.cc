@@ -9,16 +9,6 @@
 #include "geometry/errors.h"
 
 namespace echoloc {
-namespace {
-
-std::vector<std::uint8_t> free_mask(const std::vector<GroundCell>& cells) {
-  std::vector<std::uint8_t> out(cells.size());
-  for (std::size_t k = 0; k < cells.size(); ++k) out[k] = cells[k] == GroundCell::Free ? 1 : 0;
-  return out;
-}
-
-}  // namespace
-
 Ground::Ground(const Pose2& origin, double cell, int width, int height, std::vector<GroundCell> cells)
     : origin_(origin), cell_(cell), width_(width), height_(height), cells_(std::move(cells)) {
   if (!(cell > 0.0) || !std::isfinite(cell)) throw ConfigError("ground: cell must be positive and finite");
@@ -27,21 +17,28 @@ Ground::Ground(const Pose2& origin, double cell, int width, int height, std::vec
   if (cells_.size() != std::size_t(width) * std::size_t(height))
     throw ConfigError("ground: " + std::to_string(cells_.size()) + " cells for a " + std::to_string(width) + " x " +
                       std::to_string(height) + " raster");
-  held_ = free_mask(cells_);
+  held_.resize(cells_.size());
+  for (std::size_t k = 0; k < cells_.size(); ++k) held_[k] = cells_[k] == GroundCell::Free ? 1 : 0;
+}
+
+bool Ground::cell_of(const Eigen::Vector2d& p, int& i, int& j) const {
+  const Eigen::Vector2d q = local(p);
+  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < width_ && q.y() < height_)) return false;  // NaN too
+  i = static_cast<int>(q.x());
+  j = static_cast<int>(q.y());
+  return true;
 }
 
 bool Ground::holds(const Eigen::Vector2d& p) const {
   if (empty()) return true;
-  const Eigen::Vector2d q = local(p);
-  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < width_ && q.y() < height_)) return false;
-  return held(static_cast<int>(q.x()), static_cast<int>(q.y()));
+  int i = 0, j = 0;
+  return cell_of(p, i, j) && held_[std::size_t(j) * width_ + i] != 0;
 }
 
 GroundCell Ground::at(const Eigen::Vector2d& p) const {
   if (empty()) return GroundCell::Free;
-  const Eigen::Vector2d q = local(p);
-  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < width_ && q.y() < height_)) return GroundCell::Unknown;
-  return state(static_cast<int>(q.x()), static_cast<int>(q.y()));
+  int i = 0, j = 0;
+  return cell_of(p, i, j) ? state(i, j) : GroundCell::Unknown;
 }
 
 bool Ground::crosses_wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
@@ -103,9 +100,10 @@ Ground Ground::grown(double margin) const {
 Ground Ground::moved(const Pose2& pose, double scale) const {
   if (!(scale > 0.0) || !std::isfinite(scale)) throw ConfigError("ground: scale must be positive and finite");
   if (empty()) return *this;
+  Ground out = *this;
   const Eigen::Vector2d o = pose.transform(scale * origin_.translation());
-  Ground out(Pose2{o.x(), o.y(), wrap_angle(pose.theta + origin_.theta)}, scale * cell_, width_, height_, cells_);
-  out.held_ = held_;
+  out.origin_ = {o.x(), o.y(), wrap_angle(pose.theta + origin_.theta)};
+  out.cell_ = scale * cell_;
   return out;
 }
 

@@ -66,9 +66,8 @@ class Ground {
   Ground moved(const Pose2& pose, double scale = 1.0) const;
 
  private:
-  bool held(int i, int j) const {
-    return i >= 0 && j >= 0 && i < width_ && j < height_ && held_[std::size_t(j) * width_ + i] != 0;
-  }
+  // The cell (i, j) that p (map frame) lies in; false outside the raster.
+  bool cell_of(const Eigen::Vector2d& p, int& i, int& j) const;
   // p in the raster's cell units.
   Eigen::Vector2d local(const Eigen::Vector2d& p) const { return origin_.inverse_transform(p) / cell_; }
 

@@ -26,7 +26,7 @@ struct FeatureMap {
   std::string name;
   std::vector<Feature> features;
   // Where the robot can stand, when the map knows it (optional key "free_space": an occupancy
-  // grid's free cells); empty otherwise.
+  // grid's free, occupied and unknown cells); empty otherwise.
   Ground free_space;
 };
 

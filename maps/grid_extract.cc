@@ -326,16 +326,13 @@ OccupancyGrid rasterize(const FeatureMap& map, double resolution, double margin,
   grid.resolution = resolution;
   grid.origin = {box.min().x(), box.min().y(), 0.0};
   grid.cells.assign(std::size_t(grid.width) * grid.height, Cell::Unknown);
-  if (!map.free_space.empty()) {  // the map's own free space
-    for (int j = 0; j < grid.height; ++j)
-      for (int i = 0; i < grid.width; ++i)
-        if (map.free_space.holds(grid.centre(i, j))) grid.cells[std::size_t(j) * grid.width + i] = Cell::Free;
-  } else {
-    const FreeGrid free = free_grid(map, box, resolution, 0.0, walls_closed(map), max_cells);
-    for (int j = 0; j < grid.height; ++j)
-      for (int i = 0; i < grid.width; ++i)
-        if (free.at(i, j)) grid.cells[std::size_t(j) * grid.width + i] = Cell::Free;
-  }
+  // The map's own free space if it has one, else the rule of maps/free_space.h.
+  const bool own = !map.free_space.empty();
+  const FreeGrid free = own ? FreeGrid{} : free_grid(map, box, resolution, 0.0, walls_closed(map), max_cells);
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i)
+      if (own ? map.free_space.holds(grid.centre(i, j)) : free.at(i, j))
+        grid.cells[std::size_t(j) * grid.width + i] = Cell::Free;
   const double half = 0.5 * resolution;
   for (const Feature& f : map.features) {
     const Target& t = f.target;

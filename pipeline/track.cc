@@ -190,7 +190,7 @@ class Tracker {
     std::vector<double> ranges;
     const FrameReturns frame = returns_of(log_, k, ranges);
     const Ground& ground = relocator_.relocator().scene().ground();
-    std::vector<int> moved, off_map;
+    std::vector<int> moved;
     double best_on_map = -std::numeric_limits<double>::infinity();
     for (int id : alive_) {
       Hypothesis& h = pool_[id];
@@ -201,7 +201,6 @@ class Tracker {
         h.off_map = true;
         h.anchor = p;
         h.history.push_back({k, prior, prior});
-        off_map.push_back(id);
         moved.push_back(id);
         continue;
       }
@@ -215,7 +214,8 @@ class Tracker {
       h.history.push_back({k, prior, u.posterior});
       moved.push_back(id);
     }
-    for (int id : off_map) pool_[id].score += std::isfinite(best_on_map) ? best_on_map : 0.0;
+    for (int id : moved)
+      if (pool_[id].off_map) pool_[id].score += std::isfinite(best_on_map) ? best_on_map : 0.0;
     alive_ = std::move(moved);
     // Merge hypotheses that agree (the better keeps its history), drop the inconsistent and
     // those far behind, keep the strongest few.

@@ -89,14 +89,13 @@ TEST(BuildingScaleAlignment, CompleteFastAndRight) {
 }
 
 // A floor on real data: the feature map extracted from the Intel lab's SLAM grid (another
-// mapper's drawing of the building, maps/real/intel_grid.json), rescaled by the resolution the
-// data give, lands where an independent dense fit of the Intel log's laser points to the grid's
-// occupied cells puts it, within 0.10 m and 1 deg at the grid's centre; and the log's true poses
-// stand on its free space there. The reference, from `echoloc align --map
-// maps/real/intel_real.json --local maps/real/intel_grid.json --fit-grid
-// ../shared/data/grids/intel/intel.yaml --fit-carmen data/real/raw/intel-corrected.log.gz`
-// (its "scaled" fit; docs/grid-relocation.md): resolution 0.050485 m for the stated 0.05,
-// pose (-22.0909, -24.3560, -0.218881). Measured: 0.045 m and 0.09 deg.
+// mapper's drawing of the building, maps/real/intel_grid.json; its source in
+// maps/real/README.md), rescaled by the resolution the data give, lands where an independent
+// dense fit of the Intel log's laser points to the grid's occupied cells puts it, within 0.10 m
+// and 1 deg at the grid's centre; and the log's true poses stand on its free space there. The
+// reference is that fit's "scaled" answer (`echoloc align --fit-grid --fit-carmen`,
+// scripts/grids-report.sh, docs/grid-relocation.md): resolution 0.050485 m for the stated
+// 0.05, pose (-22.0909, -24.3560, -0.218881). Measured: 0.045 m and 0.09 deg.
 TEST(BuildingScaleAlignment, TheIntelGridLandsWhereTheLogsLaserPointsPutIt) {
   const std::string root = ECHOLOC_SOURCE_DIR;
   const FeatureMap laser = read_map(root + "/maps/real/intel_real.json");
