@@ -99,6 +99,14 @@ SegmentRelocator::SegmentRelocator(const FeatureMap& map, const RelocationConfig
     : relocator_(make_scene(map), config), segment_(with_sonar(segment, config)), aligner_(map, segment.align) {}
 
 RelocationResult SegmentRelocator::relocate(std::span<const Observation> observations) const {
+  return relocate(observations, true);
+}
+
+RelocationResult SegmentRelocator::hypotheses(std::span<const Observation> observations) const {
+  return relocate(observations, false);
+}
+
+RelocationResult SegmentRelocator::relocate(std::span<const Observation> observations, bool search_rivals) const {
   if (!segment_.use_local_map || one_frame(observations)) return relocator_.relocate(observations);
   const RelocationConfig& config = relocator_.config();
   // One deadline for the whole segment: the sources share what is left.
@@ -119,10 +127,13 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   double longest = 0.0;
   for (const Observation& o : observations) longest = std::max(longest, o.travelled);
   const CarriedSigma carried = carried_sigma(config.odometry, longest);
+  const double apart = 2.0 * config.cluster_xy + 3.0 * carried.position,
+               turned = 2.0 * config.cluster_theta + 3.0 * carried.heading;
   const auto elsewhere = [&](const Pose2& a, const Pose2& b) {
-    return std::hypot(a.x - b.x, a.y - b.y) > 2.0 * config.cluster_xy + 3.0 * carried.position ||
-           std::abs(wrap_angle(a.theta - b.theta)) > 2.0 * config.cluster_theta + 3.0 * carried.heading;
+    return std::hypot(a.x - b.x, a.y - b.y) > apart || std::abs(wrap_angle(a.theta - b.theta)) > turned;
   };
+  // Two places' match counts within Z sigmas of their difference: m1 - m2 < Z sqrt(m1 + m2).
+  const auto close = [&](int m1, int m2) { return m1 - m2 < z * std::sqrt(static_cast<double>(m1 + m2)); };
   // The acceptance test (segment_relocation.h): the best explains `share` with confidence, and no
   // rival comes within Z sigmas of it.
   const auto explains = [&](const RelocationResult& r, double share) {
@@ -130,6 +141,7 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     const double p = r.solutions.front().matches / n;
     return p - z * std::sqrt(p * (1.0 - p) / n) >= share;
   };
+  std::optional<Solution> close_rival;  // what a rival search found
   // The best solution elsewhere than the best, among the result's and every verified pose's own
   // (the result keeps only those within Delta of its best).
   const auto rival = [&](const RelocationResult& r, const Relocator::Verified& verified) -> const Solution* {
@@ -228,6 +240,26 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
     options.heading_tolerance = segment_.heading_tolerance;
     options.until = until;
     result = relocator_.relocate(observations, options);
+    // The rival test needs a rival search when even the tree's best explains less than a right
+    // pose is expected to: a look-alike place may then explain nearly as many returns, and the
+    // tree, bounded by the best, never refines it. The search keeps only places elsewhere whose
+    // (rigid) match count is close to the best's, and stops at the first: the segment is then
+    // ambiguous, that place its rival.
+    if (search_rivals && !accepted(result, segment_.search_below) && !result.solutions.empty() && time_left()) {
+      const Solution& best = result.solutions.front();
+      if (const Solution* known = rival(result, verified); known != nullptr && close(best.matches, known->matches)) {
+        close_rival = *known;
+      } else {
+        int fewest = best.matches + 1;  // the fewest matches a place elsewhere needs to be close
+        while (fewest > 1 && close(best.matches, fewest - 1)) --fewest;
+        Relocator::TreeOptions search;
+        search.until = until;
+        search.rival = Relocator::TreeOptions::Rival{best.pose, apart, turned, fewest};
+        RelocationResult found = relocator_.relocate(observations, search);
+        tally(found);
+        if (!found.solutions.empty()) close_rival = found.solutions.front();
+      }
+    }
   }
   // The best few refined as trajectories: each keyframe's returns matched and weighed at its own
   // pose, tied to its neighbours by odometry; the answer is the last frame's pose.
@@ -248,9 +280,9 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   });
   // A rival place within Z sigmas of the best: the segment is ambiguous, and says so, with the
   // rival among its solutions.
-  if (const Solution* other = rival(result, verified); other != nullptr && !result.solutions.empty()) {
-    const int m1 = result.solutions.front().matches, m2 = other->matches;
-    result.ambiguous = m1 - m2 < z * std::sqrt(static_cast<double>(m1 + m2));
+  const Solution* other = close_rival ? &*close_rival : rival(result, verified);
+  if (other != nullptr && !result.solutions.empty()) {
+    result.ambiguous = close_rival || close(result.solutions.front().matches, other->matches);
     const bool listed = std::any_of(result.solutions.begin(), result.solutions.end(),
                                     [&](const Solution& s) { return same_place(s.pose, other->pose, config); });
     if (result.ambiguous && !listed) result.solutions.push_back(*other);

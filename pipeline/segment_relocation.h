@@ -31,7 +31,11 @@
 //     verified) comes within Z standard deviations of the difference of two counts,
 //     m1 - m2 < Z sqrt(m1 + m2): then it is ambiguous (RelocationResult::ambiguous) and the rival
 //     is among its solutions. A look-alike place is not resolved by searching more (the whole
-//     tree finds the same two), so ambiguity is reported, not searched.
+//     tree finds the same two), so ambiguity is reported, not searched;
+//   - where even the whole tree's best explains less than search_below, a rival search
+//     (Relocator::TreeOptions::rival) looks for a place elsewhere that close, which the tree,
+//     bounded by its best, never keeps: on the real Infinite Corridor (20 frames, stride 40)
+//     16 of 48 windows named one wrong place without it, none with it.
 // A single frame is relocated by the search directly.
 #include <span>
 
@@ -84,10 +88,16 @@ class SegmentRelocator {
   SegmentRelocator(const FeatureMap& map, const RelocationConfig& config, const SegmentConfig& segment = {});
 
   RelocationResult relocate(std::span<const Observation> observations) const;
+  // The same sources and acceptance test without the rival search: candidate places for a
+  // caller that weighs them itself (the tracker carries each as a hypothesis and decides by
+  // later frames), where ambiguity is only reported among the poses the sources verified.
+  RelocationResult hypotheses(std::span<const Observation> observations) const;
   const Relocator& relocator() const { return relocator_; }
   const SegmentConfig& config() const { return segment_; }
 
  private:
+  RelocationResult relocate(std::span<const Observation> observations, bool search_rivals) const;
+
   Relocator relocator_;
   SegmentConfig segment_;
   Aligner aligner_;

@@ -269,7 +269,7 @@ class Tracker {
     if (k - from + 1 < std::min(config_.window, 2) && k < last_) return false;
     const std::vector<Observation> obs = observations(log_, from, k);
     const double t0 = cpu_ms();
-    const RelocationResult r = relocator_.relocate(obs);
+    const RelocationResult r = relocator_.hypotheses(obs);
     stats_.search_cpu_ms += cpu_ms() - t0;
     ++stats_.searches;
     const double best = alive_.empty() ? 0.0 : pool_[alive_.front()].score;

@@ -216,12 +216,12 @@ void Relocator::build_index() const {
 // refinements done so far.
 struct Relocator::Search {
   Search(const Relocator& r, std::span<const Observation> observations, int delta,
-         std::span<const TreeOptions::Heard> heard = {})
+         std::span<const TreeOptions::Heard> heard = {}, int at_least = 0)
       : relocator(r),
         config(r.config_),
         frames(by_frame(make_echoes(observations, config), observations, heard)),
         matcher(r.scene_, config),
-        solutions(config.min_matches, delta) {
+        solutions(std::max(config.min_matches, at_least), delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   }
 
@@ -260,6 +260,10 @@ struct Relocator::Search {
     // Pruning: a refined pose off the map's free ground is no place the robot can be (a seed or
     // a trial pose that refinement carried through a wall).
     if (!relocator.scene_.ground().holds(refined.pose.translation())) return;
+    // A rival search keeps only poses elsewhere than the one it rivals.
+    if (rival && std::hypot(refined.pose.x - rival->pose.x, refined.pose.y - rival->pose.y) <= rival->radius &&
+        std::abs(wrap_angle(refined.pose.theta - rival->pose.theta)) <= rival->heading)
+      return;
     Solution s;
     s.pose = refined.pose;
     s.matches = static_cast<int>(matches.size());
@@ -282,6 +286,7 @@ struct Relocator::Search {
   SolutionSet solutions;
   std::unordered_set<std::uint64_t> refined_assignments;
   RelocationResult result;
+  const TreeOptions::Rival* rival = nullptr;  // a rival search's place to avoid
 };
 
 RelocationResult Relocator::verify(std::span<const Observation> observations, std::span<const Pose2> poses,
@@ -326,8 +331,12 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   if (!options.heard.empty() && options.heard.size() != observations.size())
     throw InputError("what the returns heard is given for " + std::to_string(options.heard.size()) + " returns, not " +
                      std::to_string(observations.size()));
+  if (options.rival && !(options.rival->radius >= 0.0 && options.rival->heading >= 0.0))
+    throw ConfigError("a rival search's radius and heading must be zero or more");
   const Clock::time_point until = std::min(options.until, deadline(Clock::now()));
-  Search search(*this, observations, options.delta.value_or(config_.delta), options.heard);
+  Search search(*this, observations, options.delta.value_or(config_.delta), options.heard,
+                options.rival ? options.rival->at_least : 0);
+  if (options.rival) search.rival = &*options.rival;
   const auto& frames = search.frames;
   const auto& echoes = search.echoes;
   SolutionSet& solutions = search.solutions;
@@ -451,8 +460,10 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     }
   };
 
+  // A rival search ends at its first rival; a search ends incomplete at its deadline.
+  const auto searching = [&] { return result.complete && !(options.rival && !solutions.empty()); };
   std::size_t unsearched = echoes.size();
-  for (std::size_t k = 0; k < frames.size() && result.complete; ++k) {
+  for (std::size_t k = 0; k < frames.size() && searching(); ++k) {
     if (k + unsearched < static_cast<std::size_t>(solutions.needed())) break;
     const std::vector<Echo>& frame = frames[k];
     unsearched -= frame.size();
@@ -461,8 +472,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
       const std::size_t bound = std::min(frame.size(), missed + 2 + kSpareGenerators);
       return options.generators > 0 ? std::min<std::size_t>(bound, options.generators) : bound;
     };
-    for (std::size_t i = 0; i + 1 < generators() && result.complete; ++i) {
-      for (std::size_t j = i + 1; j < generators() && result.complete; ++j) {
+    for (std::size_t i = 0; i + 1 < generators() && searching(); ++i) {
+      for (std::size_t j = i + 1; j < generators() && searching(); ++j) {
         search_pair(frame[i], frame[j]);
         if (late) result.complete = false;
       }

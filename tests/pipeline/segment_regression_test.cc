@@ -177,6 +177,41 @@ TEST(SegmentRelocation, ALookAlikeRivalIsReported) {
   EXPECT_FALSE(SegmentRelocator(d.map, d.config).relocate(observations(d.log, last - 4, last)).ambiguous) << last;
 }
 
+// A segment that names one place must be right. Seeded random 20-frame windows of the real
+// Infinite Corridor (pseudo-sonar from its laser, the map from its scans: data/real/, maps/real/),
+// where the best place often explains a third of the returns and look-alikes along the corridor
+// as many: each window either is right (1 m / 10 deg) or says it is ambiguous and lists a rival.
+// Without the rival search (relocation/relocate.h, TreeOptions::rival) 16 of 48 windows (stride
+// 40) named one wrong place, and here the window ending at frame 1903 one 42 m off.
+TEST(SegmentRelocation, ARealSegmentThatNamesOnePlaceIsRight) {
+  const std::string root = ECHOLOC_SOURCE_DIR;
+  const FeatureMap map = read_map(root + "/maps/real/infinite_corridor_real.json");
+  const SonarLog log = read_log(root + "/data/real/infinite_corridor-sonar.json");
+  RelocationConfig config;
+  config.min_range = log.min_range;
+  config.max_range = log.max_range;
+  const SegmentRelocator relocator(map, config);
+  std::mt19937_64 rng(26);
+  const int frames = static_cast<int>(log.frames.size());
+  int sure = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const int last = 19 + static_cast<int>(rng() % static_cast<std::uint64_t>(frames - 19));
+    const RelocationResult r = relocator.relocate(observations(log, last - 19, last));
+    ASSERT_FALSE(r.solutions.empty()) << last;
+    const Pose2 truth = *log.frames[last].truth, best = r.solutions.front().pose;
+    const bool right = std::hypot(best.x - truth.x, best.y - truth.y) <= 1.0 &&
+                       std::abs(wrap_angle(best.theta - truth.theta)) <= 10.0 * std::numbers::pi / 180.0;
+    if (r.ambiguous) {
+      EXPECT_GE(r.solutions.size(), 2u) << last;
+    } else {
+      EXPECT_TRUE(right) << "window ending at " << last << " names one place, "
+                         << std::hypot(best.x - truth.x, best.y - truth.y) << " m off";
+    }
+    sure += !r.ambiguous;
+  }
+  EXPECT_GE(sure, 1);
+}
+
 TEST(SegmentRelocation, RefinesTheBestAsATrajectory) {
   // A 40-frame window of the corridor drive: the best solution carries its keyframes, the last
   // first (travelled 0) and older ones later, about a metre apart.

@@ -210,6 +210,79 @@ TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
   EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, negative), ConfigError);
 }
 
+// A rival search (TreeOptions::rival) keeps only places elsewhere than the one it rivals, with
+// at least the matches asked for. In the rectangle room the truth's 180-degree twin explains as
+// much as the truth: a rival search around the truth finds it. In the corridor with door
+// recesses (realistic sonar: near-best look-alikes), wherever the search with Delta 2 keeps a
+// place elsewhere with at least best - 2 matches, a rival search for best - 2 finds one too; and
+// asking for more than the best explains finds nothing, as the exhaustive search above says.
+TEST(RelocateEndToEnd, ARivalSearchFindsThePlacesElsewhereThatExplainAsMuch) {
+  const Pose2 none{0.0, 0.0, 0.0};
+  const auto rival_search = [&](const Pose2& around, int at_least) {
+    Relocator::TreeOptions options;
+    options.rival = Relocator::TreeOptions::Rival{around, 0.5, 20 * kDeg, at_least};
+    return options;
+  };
+  const auto elsewhere = [](const Solution& s, const Pose2& p) { return !near_pose(s.pose, p, 0.5, 20 * kDeg); };
+  {
+    const testing::TestScene room = testing::rectangle_room(5.0, 3.5);
+    const Scene s = make_scene(room.map);
+    RelocationConfig config;
+    config.sensor = SimulatorConfig{}.sensor_model();
+    const Relocator relocator(s, config);
+    const std::vector<Pose2> ring = ring_b21();
+    std::mt19937_64 rng(13);
+    int twins = 0;
+    for (int t = 0; t < 10; ++t) {
+      const Pose2 truth = testing::random_pose(room, rng);
+      const Pose2 twin{5.0 - truth.x, 3.5 - truth.y, wrap_angle(truth.theta + std::numbers::pi)};
+      const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig{}, rng));
+      const RelocationResult plain = relocator.relocate(obs);
+      if (plain.solutions.empty() || near_pose(truth, twin, 0.5, 20 * kDeg)) continue;
+      const RelocationResult r = relocator.relocate(obs, rival_search(truth, plain.solutions[0].matches - 1));
+      ASSERT_FALSE(r.solutions.empty()) << t;
+      for (const Solution& found : r.solutions) EXPECT_TRUE(elsewhere(found, truth)) << t;
+      twins += near_pose(r.solutions[0].pose, twin, 0.10, 5 * kDeg);
+    }
+    EXPECT_GE(twins, 8);
+  }
+  const testing::TestScene scene = testing::corridor();
+  const Scene s = make_scene(scene.map);
+  RelocationConfig config;
+  config.range_tolerance = 0.10;
+  const Relocator relocator(s, config);
+  const std::vector<Pose2> ring = ring_b21();
+  std::mt19937_64 rng(9);
+  int rivals = 0;
+  for (int t = 0; t < 20; ++t) {
+    const Pose2 truth = testing::random_pose(scene, rng);
+    const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig::realistic(), rng));
+    Relocator::TreeOptions near_best;
+    near_best.delta = 2;
+    const RelocationResult near = relocator.relocate(obs, near_best);
+    if (near.solutions.empty()) continue;
+    const Solution& best = near.solutions[0];
+    const int at_least = best.matches - 2;
+    const bool exists = std::any_of(near.solutions.begin(), near.solutions.end(), [&](const Solution& n) {
+      return elsewhere(n, best.pose) && n.matches >= at_least;
+    });
+    const RelocationResult r = relocator.relocate(obs, rival_search(best.pose, at_least));
+    for (const Solution& found : r.solutions) {
+      EXPECT_TRUE(elsewhere(found, best.pose)) << t;
+      EXPECT_GE(found.matches, at_least) << t;
+    }
+    if (exists) {
+      EXPECT_FALSE(r.solutions.empty()) << t;
+    }
+    rivals += exists;
+    EXPECT_TRUE(relocator.relocate(obs, rival_search(none, best.matches + 1)).solutions.empty()) << t;
+  }
+  EXPECT_GE(rivals, 3);
+  Relocator::TreeOptions negative = rival_search(none, 6);
+  negative.rival->radius = -1.0;
+  EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, negative), ConfigError);
+}
+
 // A search from pairs of the first few returns only (TreeOptions::generators, a hypothesis
 // generator) tries half the pairings of the exhaustive search where the best pose explains
 // about half a scan, and still finds the truth as often (14 of 16): scans of the shipped
