@@ -58,7 +58,7 @@ std::string encode_outcome(const SegmentOutcome& o) {
   Writer w;
   w.put(o.first), w.put(o.last), w.put(o.solutions), w.put(o.correct_rank);
   w.put(o.position_error), w.put(o.heading_error), w.put(o.elapsed_ms), w.put(o.cpu_ms);
-  w.put(o.complete);
+  w.put(o.complete), w.put(o.one_place), w.put(o.one_place_wrong);
   const RelocationResult& r = o.result;
   w.put(r.complete);
   w.put(r.ambiguous);
@@ -80,7 +80,7 @@ SegmentOutcome decode_outcome(std::string_view bytes) {
   o.first = r.get<int>(), o.last = r.get<int>(), o.solutions = r.get<int>(), o.correct_rank = r.get<int>();
   o.position_error = r.get<double>(), o.heading_error = r.get<double>();
   o.elapsed_ms = r.get<double>(), o.cpu_ms = r.get<double>();
-  o.complete = r.get<bool>();
+  o.complete = r.get<bool>(), o.one_place = r.get<bool>(), o.one_place_wrong = r.get<bool>();
   o.result.complete = r.get<bool>();
   o.result.ambiguous = r.get<bool>();
   o.result.stats = r.get<SearchStats>();

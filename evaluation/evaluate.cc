@@ -63,6 +63,8 @@ SegmentOutcome evaluate_segment(const SegmentMethod& method, const SonarLog& log
     }
     if (o.correct_rank == 0 && dxy <= config.success_xy && dth <= config.success_theta) o.correct_rank = k + 1;
   }
+  o.one_place = o.solutions == 1 && !r.ambiguous;
+  o.one_place_wrong = o.one_place && !(o.position_error <= config.wrong_xy && o.heading_error <= config.wrong_theta);
   return o;
 }
 
@@ -88,6 +90,8 @@ EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes) {
     s.top3 += o.correct_rank >= 1 && o.correct_rank <= 3;
     s.no_solution += o.solutions == 0;
     s.incomplete += !o.complete;
+    s.one_place += o.one_place;
+    s.one_place_wrong += o.one_place_wrong;
     if (o.solutions > 0) {
       pos.push_back(o.position_error);
       head.push_back(o.heading_error);
@@ -117,12 +121,14 @@ std::string summary_table(const std::string& title, const EvaluationSummary& s) 
                 "  top-1 success            %d (%.1f %%)\n"
                 "  top-3 success            %d (%.1f %%)\n"
                 "  no solution              %d\n"
+                "  one place named          %d, of them wrong (>1 m/10d) %d\n"
                 "  median position error    %.3f m   (top-1)\n"
                 "  median heading error     %.2f deg (top-1)\n"
                 "  solutions per relocation median %.0f, mean %.2f\n"
                 "  time per relocation      median %.1f ms, p95 %.1f ms\n"
                 "  CPU time                 median %.1f ms, total %.1f s\n",
                 title.c_str(), s.segments, s.top1, pct(s.top1), s.top3, pct(s.top3), s.no_solution,
+                s.one_place, s.one_place_wrong,
                 s.median_position_error, s.median_heading_error * 180.0 / std::numbers::pi, s.median_solutions,
                 s.mean_solutions, s.median_ms, s.p95_ms, s.median_cpu_ms, s.total_cpu_ms / 1000.0);
   std::string out = buf;
@@ -148,7 +154,8 @@ nlohmann::json summary_json(const EvaluationSummary& s, const std::vector<Segmen
                     {"heading_error", num(o.heading_error)},
                     {"elapsed_ms", o.elapsed_ms},
                     {"cpu_ms", o.cpu_ms},
-                    {"complete", o.complete}});
+                    {"complete", o.complete},
+                    {"ambiguous", o.result.ambiguous}});
   return {{"segments", s.segments},
           {"top1", s.top1},
           {"top3", s.top3},
@@ -156,6 +163,8 @@ nlohmann::json summary_json(const EvaluationSummary& s, const std::vector<Segmen
           {"top3_rate", s.segments ? double(s.top3) / s.segments : 0.0},
           {"no_solution", s.no_solution},
           {"incomplete", s.incomplete},
+          {"one_place", s.one_place},
+          {"one_place_wrong", s.one_place_wrong},
           {"median_position_error", num(s.median_position_error)},
           {"median_heading_error", num(s.median_heading_error)},
           {"median_solutions", num(s.median_solutions)},

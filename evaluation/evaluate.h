@@ -21,6 +21,9 @@ struct EvaluationConfig {
   int stride = 1;                                         // S frames between segment ends
   double success_xy = 0.10;                               // metres: a solution this close to the truth is correct
   double success_theta = 5.0 * std::numbers::pi / 180.0;  // radians
+  // A result that names one place (one solution, not ambiguous) this far off is a confident wrong
+  // answer: the tracker's false-lock yardstick (evaluation/track_score.h).
+  double wrong_xy = 1.0, wrong_theta = 10.0 * std::numbers::pi / 180.0;
 };
 
 struct SegmentOutcome {
@@ -31,11 +34,14 @@ struct SegmentOutcome {
   double elapsed_ms = 0;                         // wall-clock time of the method's call
   double cpu_ms = 0;                             // CPU time of the process during the call (all threads)
   bool complete = true;
-  RelocationResult result;  // what the method returned (for reports)
+  bool one_place = false;        // one solution and not ambiguous: "here and nowhere else"
+  bool one_place_wrong = false;  // ... and it is wrong (EvaluationConfig::wrong_xy, wrong_theta)
+  RelocationResult result;       // what the method returned (for reports)
 };
 
 struct EvaluationSummary {
   int segments = 0, top1 = 0, top3 = 0, no_solution = 0, incomplete = 0;
+  int one_place = 0, one_place_wrong = 0;  // results naming one place, and those wrong
   double median_position_error = 0, median_heading_error = 0;  // top-1, over segments with one
   double median_solutions = 0, mean_solutions = 0;
   double median_ms = 0, p95_ms = 0;

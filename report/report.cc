@@ -104,6 +104,8 @@ void summary_section(pugi::xml_node body, const EvaluationSummary& s) {
   row(t, "top-1 success", percent(s.top1, s.segments));
   row(t, "top-3 success", percent(s.top3, s.segments));
   row(t, "no solution", std::to_string(s.no_solution));
+  row(t, "one place named, of them wrong (> 1 m / 10 deg)",
+      std::to_string(s.one_place) + ", " + std::to_string(s.one_place_wrong));
   row(t, "incomplete (deadline)", std::to_string(s.incomplete));
   row(t, "median position error (top-1)", fixed(s.median_position_error, 3) + " m");
   row(t, "median heading error (top-1)", fixed(s.median_heading_error * kDeg, 2) + " deg");

@@ -115,6 +115,7 @@ TEST(OutcomeCodec, RoundTripsSeededOutcomesBitForBit) {
     o.first = int(rng() % 100), o.last = o.first + int(rng() % 50), o.solutions = int(rng() % 5);
     o.correct_rank = int(rng() % 3), o.position_error = u(rng), o.heading_error = std::nan("");
     o.elapsed_ms = u(rng), o.cpu_ms = u(rng), o.complete = rng() % 2;
+    o.one_place = rng() % 2, o.one_place_wrong = rng() % 2;
     o.result.complete = rng() % 2;
     o.result.ambiguous = rng() % 2;
     o.result.stats = {(long long)rng(), (long long)rng(), (long long)rng(), (long long)rng(), (long long)rng()};
@@ -130,6 +131,8 @@ TEST(OutcomeCodec, RoundTripsSeededOutcomesBitForBit) {
     EXPECT_EQ(d.first, o.first);
     EXPECT_EQ(d.elapsed_ms, o.elapsed_ms);
     EXPECT_EQ(d.result.ambiguous, o.result.ambiguous);
+    EXPECT_EQ(d.one_place, o.one_place);
+    EXPECT_EQ(d.one_place_wrong, o.one_place_wrong);
     ASSERT_EQ(d.result.solutions.size(), o.result.solutions.size());
     for (std::size_t s = 0; s < d.result.solutions.size(); ++s) {
       EXPECT_EQ(d.result.solutions[s].pose.theta, o.result.solutions[s].pose.theta);

@@ -78,7 +78,9 @@ TEST(Report, HoldsTablesPlotsAndAPicturePerCase) {
   pugi::xml_document doc;
   load_html(html, doc);
   EXPECT_EQ(rows(doc), 5);
-  EXPECT_EQ(doc.select_nodes("//table[@class='summary']//tr").size(), 10u);
+  EXPECT_EQ(doc.select_nodes("//table[@class='summary']//tr").size(), 11u);
+  // Segments 0 and 3 name one place (one solution each), and 3 is the twin: wrong.
+  EXPECT_EQ(doc.select_nodes("//table[@class='summary']//td[text()='2, 1']").size(), 1u);
   EXPECT_EQ(doc.select_nodes("//svg[contains(@class, 'plot')]").size(), 3u);
   EXPECT_EQ(doc.select_nodes("//section[@class='case']").size(), 4u);
   EXPECT_EQ(doc.select_nodes("//section[@class='case']/svg//g[@class='solutions']").size(), 4u);
