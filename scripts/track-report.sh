@@ -35,20 +35,14 @@ later=$(for pair in infinite-corridor:infinite_corridor csail:csail intel:intel;
   half=$((frames / 2))
   "$bin" map extract --carmen data/real/raw/$raw-corrected.log.gz --last $((half - 1)) --out "$tmp/$name.json" > /dev/null
   # How much of the second half drives where the first half did (its truth within 2 m).
-  seen=$(python3 -c '
-import json, math, sys
-f = [x["truth"] for x in json.load(open(sys.argv[1]))["frames"]]
-h = len(f) // 2
-cells = {}
-for t in f[:h]: cells.setdefault((int(t[0] // 2), int(t[1] // 2)), []).append(t)
-def near(t):
-    c = (int(t[0] // 2), int(t[1] // 2))
-    return any(math.hypot(u[0] - t[0], u[1] - t[1]) < 2 for dx in (-1, 0, 1) for dy in (-1, 0, 1)
-               for u in cells.get((c[0] + dx, c[1] + dy), []))
-print("%.0f" % (100 * sum(near(t) for t in f[h:]) / (len(f) - h)))' data/real/$name-sonar.json)
+  seen=$(python3 scripts/later_visit.py data/real/$name-sonar.json)
   row "$name: frames $half-$((frames - 1)) on the map of 0-$((half - 1)) ($seen % of them within 2 m of its path)" \
       "$tmp/$name.json" data/real/$name-sonar.json \
-      --frames $half:$((frames - 1)) 3>> "$tmp/mcl.md"; done)
+      --frames $half:$((frames - 1)) 3>> "$tmp/mcl.md"
+  # The same drive scored on that ground only.
+  "$bin" track --map "$tmp/$name.json" --log data/real/$name-sonar.json --frames $half:$((frames - 1)) --threads 1 \
+      --quiet --out "$tmp/$name-later.jsonl"
+  python3 scripts/later_visit.py data/real/$name-sonar.json "$tmp/$name-later.jsonl" "$name" >> "$tmp/seen.md"; done)
 # The README's picture: the real Infinite Corridor tracked.
 "$bin" track --map maps/real/infinite_corridor_real.json --log data/real/infinite_corridor-sonar.json --quiet \
     --out "$tmp/corridor.jsonl" --svg docs/track-infinite_corridor.svg
@@ -78,6 +72,15 @@ each row): those frames should come out \`ambiguous\` or \`lost\`, so coverage h
 
 $header
 $later
+
+On the ground the first half saw (\`scripts/later_visit.py\`: frames whose truth lies within 2 m of the first half's
+path; \`echoloc track --frames A:B\` on the same map): how many of those frames are locked, how many of those locks are
+false, and how far the robot drove on that ground before the first lock (the issue's targets: >= 95 % locked, no false
+lock, the first lock within 30 m).
+
+| drive | frames on the first half's ground | of them locked | false locks there | driven there before the first lock |
+| --- | --- | --- | --- | --- |
+$(cat "$tmp/seen.md")
 
 ## Against Monte Carlo localization over the same drives
 
