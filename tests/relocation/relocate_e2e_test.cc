@@ -173,24 +173,38 @@ TEST(RelocateEndToEnd, SeedsBoundTheSearchButDoNotChangeItsAnswer) {
   }
 }
 
-// A search's own Delta (here 2) keeps its near-best solutions too (realistic sonar in a
-// corridor: multipath and misses leave near-best places): every solution of the config's
-// Delta = 0 is among them, and each has at least best - 2 matches.
-TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
+// Twenty scans of the corridor with door recesses at seeded random poses, realistic sonar
+// (multipath and misses leave near-best places), and a relocator with the thesis's fixed r_e:
+// with the noise model's 3-sigma gate a trial pose matches fewer returns before refinement, and
+// one that refinement would have raised above the best can fall below a Delta-0 search's N (the
+// pigeonhole bound counts step-3 matches).
+struct NearBestCorridor {
+  static RelocationConfig fixed_gate() {
+    RelocationConfig config;
+    config.range_tolerance = 0.10;
+    return config;
+  }
   const testing::TestScene scene = testing::corridor();
-  const Scene s = make_scene(scene.map);
-  // The thesis's fixed r_e: with the noise model's 3-sigma gate a trial pose matches fewer
-  // returns before refinement, and one that refinement would have raised above the best can
-  // fall below a Delta-0 search's N (the pigeonhole bound counts step-3 matches).
-  RelocationConfig config;
-  config.range_tolerance = 0.10;
-  const Relocator relocator(s, config);
-  const std::vector<Pose2> ring = ring_b21();
-  std::mt19937_64 rng(9);
+  const Relocator relocator{make_scene(scene.map), fixed_gate()};
+  std::vector<std::vector<Observation>> scans;
+  NearBestCorridor() {
+    const std::vector<Pose2> ring = ring_b21();
+    std::mt19937_64 rng(9);
+    for (int t = 0; t < 20; ++t) {
+      const Pose2 truth = testing::random_pose(scene, rng);
+      scans.push_back(
+          scan_observations(ring, simulate_scan(relocator.scene(), ring, truth, SimulatorConfig::realistic(), rng)));
+    }
+  }
+};
+
+// A search's own Delta (here 2) keeps its near-best solutions too: every solution of the
+// config's Delta = 0 is among them, and each has at least best - 2 matches.
+TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
+  const NearBestCorridor corridor;
+  const Relocator& relocator = corridor.relocator;
   int wider = 0;
-  for (int t = 0; t < 20; ++t) {
-    const Pose2 truth = testing::random_pose(scene, rng);
-    const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig::realistic(), rng));
+  for (const std::vector<Observation>& obs : corridor.scans) {
     const RelocationResult exact = relocator.relocate(obs);
     Relocator::TreeOptions options;
     options.delta = 2;
@@ -246,17 +260,11 @@ TEST(RelocateEndToEnd, ARivalSearchFindsThePlacesElsewhereThatExplainAsMuch) {
     }
     EXPECT_GE(twins, 8);
   }
-  const testing::TestScene scene = testing::corridor();
-  const Scene s = make_scene(scene.map);
-  RelocationConfig config;
-  config.range_tolerance = 0.10;
-  const Relocator relocator(s, config);
-  const std::vector<Pose2> ring = ring_b21();
-  std::mt19937_64 rng(9);
+  const NearBestCorridor corridor;
+  const Relocator& relocator = corridor.relocator;
   int rivals = 0;
-  for (int t = 0; t < 20; ++t) {
-    const Pose2 truth = testing::random_pose(scene, rng);
-    const auto obs = scan_observations(ring, simulate_scan(s, ring, truth, SimulatorConfig::realistic(), rng));
+  for (std::size_t t = 0; t < corridor.scans.size(); ++t) {
+    const std::vector<Observation>& obs = corridor.scans[t];
     Relocator::TreeOptions near_best;
     near_best.delta = 2;
     const RelocationResult near = relocator.relocate(obs, near_best);
