@@ -35,7 +35,7 @@
 //   - where even the whole tree's best explains less than search_below, a rival search
 //     (Relocator::TreeOptions::rival) looks for a place elsewhere that close, which the tree,
 //     bounded by its best, never keeps: on the real Infinite Corridor (20 frames, stride 40)
-//     16 of 48 windows named one wrong place without it, none with it.
+//     14 of the 49 windows named one place more than 1 m or 10 deg off without it, none with it.
 // A single frame is relocated by the search directly.
 #include <span>
 

@@ -181,8 +181,9 @@ TEST(SegmentRelocation, ALookAlikeRivalIsReported) {
 // Infinite Corridor (pseudo-sonar from its laser, the map from its scans: data/real/, maps/real/),
 // where the best place often explains a third of the returns and look-alikes along the corridor
 // as many: each window either is right (1 m / 10 deg) or says it is ambiguous and lists a rival.
-// Without the rival search (relocation/relocate.h, TreeOptions::rival) 16 of 48 windows (stride
-// 40) named one wrong place, and here the window ending at frame 1903 one 42 m off.
+// Without the rival search (relocation/relocate.h, TreeOptions::rival) 14 of 49 windows (stride
+// 40) named one place more than 1 m or 10 deg off, and here the window ending at frame 1903 one
+// 42 m off.
 TEST(SegmentRelocation, ARealSegmentThatNamesOnePlaceIsRight) {
   const std::string root = ECHOLOC_SOURCE_DIR;
   const FeatureMap map = read_map(root + "/maps/real/infinite_corridor_real.json");
