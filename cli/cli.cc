@@ -181,6 +181,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
       ("log", po::value<std::string>(), "sonar log with truth (echoloc-log/1)")
       ("window", defaulted(&ec.window), "W: frames per segment (1: single scans)")
       ("stride", defaulted(&ec.stride), "S: frames between segment ends")
+      ("frames", po::value<std::string>(), "A:B: the segments within frames A..B only (default: the whole log)")
       ("success-xy", defaulted(&ec.success_xy), "metres: a solution this close is correct")
       ("success-theta-deg", defaulted(&success_theta_deg), "degrees: ... and this close in heading")
       ("json", po::bool_switch(), "print the figures as JSON instead of a table")
@@ -195,7 +196,8 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   desc.add(mo.describe());
   desc.add(config_option({"relocation", "mcl"}));
   po::variables_map vm;
-  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--json] [--method search|mcl|both] [options]",
+  if (!parse("echoloc evaluate --map M --log L [--window W] [--stride S] [--frames A:B] [--json] [--method search|mcl|both] "
+             "[options]",
              desc, args, vm, ctx))
     return 0;
   const std::string method = method_of(vm);
@@ -208,6 +210,11 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
   const std::string map_path = required(vm, "map"), log_path = required(vm, "log");
   const FeatureMap map = read_map(map_path);
   const SonarLog log = read_log(log_path);
+  const FrameRange range = frames_of(vm, log);
+  ec.first = range.first, ec.last = range.last;
+  if (vm.count("frames") && ec.window > range.last - range.first + 1)
+    throw UsageError("--window " + std::to_string(ec.window) + " exceeds the " +
+                     std::to_string(range.last - range.first + 1) + " frames evaluated");
   const SegmentRelocator relocator(map, ro.config(vm, log), ro.segment());
   if (method != "search")
     return evaluate_baseline(method, mo.config(vm, log), relocator, map, log, ec, map_path, log_path,
@@ -222,7 +229,7 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
                       ", " + std::to_string(std::lround(o.elapsed_ms)) + " ms");
   };
   // Segment by segment, spread over the ranks of an MPI job if there is one (cli/distribute.h).
-  const std::vector<SegmentSpan> spans = segment_spans(static_cast<int>(log.frames.size()), ec.window, ec.stride);
+  const std::vector<SegmentSpan> spans = evaluation_spans(log, ec);
   const SegmentMethod search = search_method(relocator, log);
   try {
     distribute(

@@ -69,4 +69,14 @@ std::string required(const po::variables_map& vm, const char* name) {
   return vm[name].as<std::string>();
 }
 
+FrameRange frames_of(const boost::program_options::variables_map& vm, const SonarLog& log) {
+  const int last = static_cast<int>(log.frames.size()) - 1;
+  if (!vm.count("frames")) return {0, last};
+  const FrameRange r = parse_frames(vm["frames"].as<std::string>());
+  if (r.last > last)
+    throw UsageError("--frames " + vm["frames"].as<std::string>() + " exceeds the log's " + std::to_string(last + 1) +
+                     " frames");
+  return r;
+}
+
 }  // namespace echoloc

@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json_fwd.hpp>
 
+#include "cli/options.h"
 #include "geometry/errors.h"
 #include "geometry/pose2.h"
 
@@ -32,6 +33,9 @@ std::vector<double> numbers(const std::string& text, std::size_t n, const char* 
 
 // The value of a required string option; UsageError naming it when missing.
 std::string required(const boost::program_options::variables_map& vm, const char* name);
+
+// --frames A:B within the log, or the whole log; UsageError for a range past its end.
+FrameRange frames_of(const boost::program_options::variables_map& vm, const SonarLog& log);
 
 int batch(const std::vector<std::string>& args, Context& ctx);  // cli/batch_command.cc
 int simulate(const std::vector<std::string>& args, Context& ctx);

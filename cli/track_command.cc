@@ -50,17 +50,6 @@ class TrackOptions {
   TrackConfig c_;
 };
 
-// --frames A:B, or the whole log.
-FrameRange frames_of(const po::variables_map& vm, const SonarLog& log) {
-  const int last = static_cast<int>(log.frames.size()) - 1;
-  if (!vm.count("frames")) return {0, last};
-  const FrameRange r = parse_frames(vm["frames"].as<std::string>());
-  if (r.last > last)
-    throw UsageError("--frames " + vm["frames"].as<std::string>() + " exceeds the log's " + std::to_string(last + 1) +
-                     " frames");
-  return r;
-}
-
 // The map and the log, read once, and the frames to track.
 struct Drive {
   FeatureMap map;

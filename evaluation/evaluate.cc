@@ -68,10 +68,20 @@ SegmentOutcome evaluate_segment(const SegmentMethod& method, const SonarLog& log
   return o;
 }
 
+std::vector<SegmentSpan> evaluation_spans(const SonarLog& log, const EvaluationConfig& config) {
+  const int frames = static_cast<int>(log.frames.size());
+  const int last = config.last < 0 ? frames - 1 : config.last;
+  if (config.first < 0 || config.first > last || last >= frames)
+    throw ConfigError("frames " + std::to_string(config.first) + ".." + std::to_string(last) +
+                      " are not within the log's " + std::to_string(frames) + " frames");
+  std::vector<SegmentSpan> spans = segment_spans(last - config.first + 1, config.window, config.stride);
+  for (SegmentSpan& s : spans) s.first += config.first, s.last += config.first;
+  return spans;
+}
+
 std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                      const SegmentObserver& observer) {
-  const std::vector<SegmentSpan> spans =
-      segment_spans(static_cast<int>(log.frames.size()), config.window, config.stride);
+  const std::vector<SegmentSpan> spans = evaluation_spans(log, config);
   std::vector<SegmentOutcome> out;
   out.reserve(spans.size());
   for (const SegmentSpan& span : spans) {

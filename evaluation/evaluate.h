@@ -19,6 +19,7 @@ namespace echoloc {
 struct EvaluationConfig {
   int window = 1;                                         // W frames per segment (1: single scans)
   int stride = 1;                                         // S frames between segment ends
+  int first = 0, last = -1;                               // the frames evaluated (last < 0: to the log's end)
   double success_xy = 0.10;                               // metres: a solution this close to the truth is correct
   double success_theta = 5.0 * std::numbers::pi / 180.0;  // radians
   // A result that names one place (one solution, not ambiguous) this far off is a confident wrong
@@ -70,8 +71,12 @@ using SegmentObserver = std::function<void(const SegmentOutcome& outcome, int do
 SegmentOutcome evaluate_segment(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                 const SegmentSpan& span);
 
-// evaluate_segment over every segment_spans(frames, window, stride), in order. Throws
-// InputError if a frame used lacks truth, ConfigError for a bad window or stride.
+// The segments evaluate() scores: segment_spans over frames first..last of the log, in log frame
+// numbers. ConfigError for a range outside the log, or a bad window or stride.
+std::vector<SegmentSpan> evaluation_spans(const SonarLog& log, const EvaluationConfig& config);
+
+// evaluate_segment over every evaluation_spans(log, config), in order. Throws InputError if a
+// frame used lacks truth, ConfigError for a bad range, window or stride.
 std::vector<SegmentOutcome> evaluate(const SegmentMethod& method, const SonarLog& log, const EvaluationConfig& config,
                                      const SegmentObserver& observer = {});
 EvaluationSummary summarize(const std::vector<SegmentOutcome>& outcomes);

@@ -2,12 +2,14 @@
 // name one place (one solution, not ambiguous), counted wrong by the tracker's false-lock
 // yardstick (1 m / 10 deg) whatever their rank.
 #include <numbers>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "evaluation/evaluate.h"
+#include "geometry/errors.h"
 
 namespace echoloc {
 namespace {
@@ -57,6 +59,32 @@ TEST(Evaluate, CountsTheResultsThatNameOnePlaceAndThoseThatAreWrong) {
   EXPECT_EQ(j["one_place_wrong"], 2);
   EXPECT_EQ(j["per_segment"][4]["ambiguous"], true);
   EXPECT_EQ(j["per_segment"][5]["ambiguous"], false);
+}
+
+// The segments of frames first..last only (a later visit: a log's second half), in the log's
+// frame numbers, with the whole log's rule for windows and strides.
+TEST(Evaluate, ScoresTheSegmentsOfARangeOfFrames) {
+  SonarLog log;
+  log.sensors = {{0.0, 0.0, 0.0}};
+  for (int k = 0; k < 20; ++k) log.frames.push_back({double(k), {}, {2.0}, Pose2{1.0, 2.0, 0.5}});
+  EvaluationConfig c;
+  c.window = 4, c.stride = 3, c.first = 3, c.last = 12;
+  const std::vector<SegmentSpan> spans = evaluation_spans(log, c);
+  ASSERT_EQ(spans.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(spans[k].first, 3 + 3 * k);
+    EXPECT_EQ(spans[k].last, 6 + 3 * k);
+  }
+  c.last = -1;  // to the log's end
+  EXPECT_EQ(evaluation_spans(log, c).back().last, 18);
+  const SegmentMethod method = [](int, int) { return RelocationResult{}; };
+  EXPECT_EQ(evaluate(method, log, c).front().first, 3);
+  for (const auto& [first, last] : {std::pair{-1, 5}, {5, 20}, {6, 5}}) {
+    c.first = first, c.last = last;
+    EXPECT_THROW(evaluation_spans(log, c), ConfigError) << first << ".." << last;
+  }
+  c.first = 10, c.last = 12;  // three frames, a window of four
+  EXPECT_THROW(evaluation_spans(log, c), ConfigError);
 }
 
 }  // namespace
