@@ -250,8 +250,10 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
       if (const Solution* known = rival(result, verified); known != nullptr && close(best.matches, known->matches)) {
         close_rival = *known;
       } else {
-        int fewest = best.matches + 1;  // the fewest matches a place elsewhere needs to be close
-        while (fewest > 1 && close(best.matches, fewest - 1)) --fewest;
+        // The fewest matches a place elsewhere needs to be close, and three at least: any trial pose
+        // explains the two returns that generated it (a best that close to two is close to all).
+        int fewest = best.matches + 1;
+        while (fewest > 3 && close(best.matches, fewest - 1)) --fewest;
         Relocator::TreeOptions search;
         search.until = until;
         search.rival = Relocator::TreeOptions::Rival{best.pose, apart, turned, fewest};

@@ -221,7 +221,7 @@ struct Relocator::Search {
         config(r.config_),
         frames(by_frame(make_echoes(observations, config), observations, heard)),
         matcher(r.scene_, config),
-        solutions(std::max(config.min_matches, at_least), delta) {
+        solutions(at_least > 0 ? at_least : config.min_matches, delta) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   }
 
@@ -331,8 +331,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
   if (!options.heard.empty() && options.heard.size() != observations.size())
     throw InputError("what the returns heard is given for " + std::to_string(options.heard.size()) + " returns, not " +
                      std::to_string(observations.size()));
-  if (options.rival && !(options.rival->radius >= 0.0 && options.rival->heading >= 0.0))
-    throw ConfigError("a rival search's radius and heading must be zero or more");
+  if (options.rival && !(options.rival->radius >= 0.0 && options.rival->heading >= 0.0 && options.rival->at_least >= 3))
+    throw ConfigError("a rival search's radius and heading must be zero or more, and it needs three matches at least");
   const Clock::time_point until = std::min(options.until, deadline(Clock::now()));
   Search search(*this, observations, options.delta.value_or(config_.delta), options.heard,
                 options.rival ? options.rival->at_least : 0);

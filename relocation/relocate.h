@@ -74,10 +74,11 @@ class Relocator {
     enum class Heard : unsigned char { Any, Plane, Point };
     std::span<const Heard> heard;  // one per observation, or empty
     // A search for a rival of a found pose: solutions within `radius` metres and `heading`
-    // radians of `pose` are not kept, nor any with fewer than `at_least` matches, and the
-    // search ends with the first pair of returns that yields one (whether a rival exists is
-    // the question, not which is best). Exhaustive like the tree: no solution means no place
-    // elsewhere explains `at_least` returns.
+    // radians of `pose` are not kept, nor any with fewer than `at_least` matches (which replaces
+    // config().min_matches: a place may be close to a best of few matches with fewer than a
+    // solution needs), and the search ends with the first pair of returns that yields one
+    // (whether a rival exists is the question, not which is best). Exhaustive like the tree: no
+    // solution means no place elsewhere explains `at_least` returns.
     struct Rival {
       Pose2 pose;
       double radius = 0.0, heading = 0.0;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/segment-results.md: `echoloc evaluate` over windows of the shipped simulated
 # drives (10, 20 and 40 frames) and of the real drives (CSAIL and Intel at 10, the Infinite
-# Corridor at 20 and 40), one core each. Per row: top-1 within 0.10 m / 5 deg and within 0.25 m /
+# Corridor at 10, 20 and 40), one core each. Per row: top-1 within 0.10 m / 5 deg and within 0.25 m /
 # 10 deg, the results that name one place (one solution, not ambiguous) and how many of those are
 # wrong (> 1 m or 10 deg off: a confident wrong answer), the ambiguous ones, CPU per segment.
 # Needs a built tree (scripts/setup.sh); ~10 minutes on 2 cores.
@@ -41,6 +41,7 @@ print("| %s | %d | %d | %d (%.0f %%) | %d (%.0f %%) | %d | %d | %d | %.0f ms | %
   done
   row "csail (real), stride 20" maps/real/csail_real.json data/real/csail-sonar.json 10 20
   row "intel (real), stride 20" maps/real/intel_real.json data/real/intel-sonar.json 10 20
+  row "infinite_corridor (real), stride 20" maps/real/infinite_corridor_real.json data/real/infinite_corridor-sonar.json 10 20
   row "infinite_corridor (real), stride 121" maps/real/infinite_corridor_real.json data/real/infinite_corridor-sonar.json 20 121
   row "infinite_corridor (real), stride 40" maps/real/infinite_corridor_real.json data/real/infinite_corridor-sonar.json 20 40
   row "infinite_corridor (real), stride 121" maps/real/infinite_corridor_real.json data/real/infinite_corridor-sonar.json 40 121

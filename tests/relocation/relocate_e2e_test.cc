@@ -228,8 +228,9 @@ TEST(RelocateEndToEnd, ASearchsOwnDeltaKeepsTheNearBest) {
 // at least the matches asked for. In the rectangle room the truth's 180-degree twin explains as
 // much as the truth: a rival search around the truth finds it. In the corridor with door
 // recesses (realistic sonar: near-best look-alikes), wherever the search with Delta 2 keeps a
-// place elsewhere with at least best - 2 matches, a rival search for best - 2 finds one too; and
-// asking for more than the best explains finds nothing, as the exhaustive search above says.
+// place elsewhere with at least best - 2 matches, a rival search for best - 2 finds one too;
+// asking for more than the best explains finds nothing, as the exhaustive search above says; and
+// asking for fewer than a solution needs finds places that explain that few.
 TEST(RelocateEndToEnd, ARivalSearchFindsThePlacesElsewhereThatExplainAsMuch) {
   const Pose2 none{0.0, 0.0, 0.0};
   const auto rival_search = [&](const Pose2& around, int at_least) {
@@ -284,11 +285,19 @@ TEST(RelocateEndToEnd, ARivalSearchFindsThePlacesElsewhereThatExplainAsMuch) {
     }
     rivals += exists;
     EXPECT_TRUE(relocator.relocate(obs, rival_search(none, best.matches + 1)).solutions.empty()) << t;
+    // Below the config's N (6): places explaining three returns, all elsewhere.
+    const RelocationResult few = relocator.relocate(obs, rival_search(best.pose, 3));
+    ASSERT_FALSE(few.solutions.empty()) << t;
+    for (const Solution& found : few.solutions) {
+      EXPECT_TRUE(elsewhere(found, best.pose)) << t;
+      EXPECT_GE(found.matches, 3) << t;
+    }
   }
   EXPECT_GE(rivals, 3);
   Relocator::TreeOptions negative = rival_search(none, 6);
   negative.rival->radius = -1.0;
   EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, negative), ConfigError);
+  EXPECT_THROW(relocator.relocate(std::vector<Observation>{}, rival_search(none, 2)), ConfigError);
 }
 
 // A search from pairs of the first few returns only (TreeOptions::generators, a hypothesis
