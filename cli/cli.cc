@@ -248,7 +248,8 @@ int evaluate_command(const std::vector<std::string>& args, Context& ctx) {
     ReportConfig rc;
     rc.details = {{"map", map_path},
                   {"log", log_path},
-                  {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)}};
+                  {"window, stride", std::to_string(ec.window) + ", " + std::to_string(ec.stride)},
+                  {"frames", std::to_string(range.first) + ".." + std::to_string(range.last)}};
     rc.evaluation = ec;
     rc.render.beta = relocator.relocator().config().sensor.cone(TargetType::Plane);
     json_support::write_file(vm["html"].as<std::string>(), html_report(map, log, outcomes, rc));
