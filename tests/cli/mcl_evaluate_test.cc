@@ -1,8 +1,11 @@
 // `echoloc evaluate --method mcl|both` (cli/mcl_evaluate.cc): the Monte Carlo localization
-// baseline scored like the search, its JSON keys, the side-by-side report, bad options.
+// baseline scored like the search, its JSON keys, the side-by-side report, bad options; and
+// `--frames A:B`, the segments within a range of frames only (a later visit's second half), for
+// the search and the baseline alike.
 #include <algorithm>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -95,6 +98,31 @@ TEST(EvaluateMcl, BadMethodOrFilterOptionsAreUsageErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("sum to 1"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(EvaluateFrames, ScoresOnlyTheSegmentsWithinItsFrames) {
+  for (const char* method : {"search", "mcl"}) {
+    const CliRun r = run(with(kMuseum, {"--frames", "66:131", "--method", method, "--particles", "500", "--json"}));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["segments"], 2) << method;  // ending at 75 and 115 (155 is past the log's 132)
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(j["per_segment"][k]["first"], 66 + 40 * k) << method;
+      EXPECT_EQ(j["per_segment"][k]["last"], 75 + 40 * k) << method;
+    }
+  }
+}
+
+TEST(EvaluateFrames, RefusesFramesTheLogDoesNotHoldInOneLine) {
+  for (const auto& [frames, message] :
+       {std::pair<std::string, std::string>{"100:200", "echoloc: --frames 100:200 exceeds the log's 132 frames\n"},
+        {"120:125", "echoloc: --window 10 exceeds the 6 frames evaluated\n"},
+        {"9:3", "echoloc: bad option: frames '9:3': the first frame comes after the last\n"}}) {
+    const CliRun r = run(with(kMuseum, {"--frames", frames, "--json"}));
+    EXPECT_NE(r.code, 0) << frames;
+    EXPECT_EQ(r.err, message) << frames;
+    EXPECT_EQ(r.out, "") << frames;
+  }
 }
 
 }  // namespace
