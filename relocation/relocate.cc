@@ -430,8 +430,8 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     const EchoPair pair(e1, e2, config_);
     // Until a solution sets N, N rises while a pair is searched, and blocks searched at once
     // would all match against the N the pair started with: the first pairs of a corridor scan
-    // at N = 6 cost 1.5x the one-thread search's CPU.
-    if (threads == 1 || solutions.empty()) {
+    // at N = 6 cost 1.5x the one-thread search's CPU. (A rival search's N is set from the start.)
+    if (threads == 1 || (solutions.empty() && !options.rival)) {
       pair_faces(pair, 0, faces, result.stats, since_clock,
                  [&](const Pose2& robot, const HeadingInterval& h, std::vector<Match> m) {
                    search.match_and_refine(robot, h, std::move(m));

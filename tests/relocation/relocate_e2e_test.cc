@@ -402,7 +402,7 @@ TEST(RelocateEndToEnd, PairingReturnsByWhatTheyHeardFindsTheTruthWithFewerPairin
 // With several threads the tree splits each pair of returns' faces into blocks (maps of 256
 // faces or more) and refines their poses in search order: the result is the one-thread
 // search's bit for bit. Realistic sonar in the 250 m corridor: three single scans and a window
-// of three frames searched whole.
+// of three frames searched whole, then each again for a rival of its best.
 TEST(RelocateEndToEnd, TheTreeSearchIsIdenticalForAnyThreadCount) {
   const testing::Dataset d = testing::shipped_dataset("infinite_corridor", "drive");
   ASSERT_GE(d.map.features.size(), 256u);  // the split applies
@@ -414,15 +414,22 @@ TEST(RelocateEndToEnd, TheTreeSearchIsIdenticalForAnyThreadCount) {
     RelocationConfig config = d.config;
     config.threads = threads;
     const Relocator relocator(make_scene(d.map), config);
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      const RelocationResult r = relocator.relocate(inputs[k]);
+    for (std::size_t k = 0; k < 2 * inputs.size(); ++k) {
+      Relocator::TreeOptions options;
+      if (k >= inputs.size()) {
+        const Solution& best = one[k - inputs.size()].solutions.front();
+        options.rival = Relocator::TreeOptions::Rival{best.pose, 0.5, 0.35, std::max(3, best.matches - 3)};
+      }
+      const RelocationResult r = relocator.relocate(inputs[k % inputs.size()], options);
       if (threads == 1) {
-        ASSERT_FALSE(r.solutions.empty());
+        if (k < inputs.size()) {
+          ASSERT_FALSE(r.solutions.empty());
+        }
         one.push_back(r);
         continue;
       }
       const RelocationResult& a = one[k];
-      SCOPED_TRACE(std::to_string(threads) + " threads, input " + std::to_string(k));
+      SCOPED_TRACE(std::to_string(threads) + " threads, search " + std::to_string(k));
       testing::expect_identical(a, r);
       EXPECT_EQ(a.stats.pairings, r.stats.pairings);
       EXPECT_EQ(a.stats.constraint_passed, r.stats.constraint_passed);
