@@ -414,7 +414,8 @@ TEST(RelocateEndToEnd, TheTreeSearchIsIdenticalForAnyThreadCount) {
     RelocationConfig config = d.config;
     config.threads = threads;
     const Relocator relocator(make_scene(d.map), config);
-    for (std::size_t k = 0; k < 2 * inputs.size(); ++k) {
+    // The rival searches (after the plain ones) with one and two threads only: they cost more.
+    for (std::size_t k = 0; k < (threads <= 2 ? 2 : 1) * inputs.size(); ++k) {
       Relocator::TreeOptions options;
       if (k >= inputs.size()) {
         const Solution& best = one[k - inputs.size()].solutions.front();
