@@ -134,8 +134,8 @@ RelocationResult SegmentRelocator::relocate(std::span<const Observation> observa
   };
   // Two places' match counts within Z sigmas of their difference: m1 - m2 < Z sqrt(m1 + m2).
   const auto close = [&](int m1, int m2) { return m1 - m2 < z * std::sqrt(static_cast<double>(m1 + m2)); };
-  // The acceptance test (segment_relocation.h): the best explains `share` with confidence, and no
-  // rival comes within Z sigmas of it.
+  // The acceptance test (segment_relocation.h): the best explains `share` with confidence (the
+  // rival test, `close`, is the other half).
   const auto explains = [&](const RelocationResult& r, double share) {
     if (r.solutions.empty()) return false;
     const double p = r.solutions.front().matches / n;

@@ -216,12 +216,13 @@ void Relocator::build_index() const {
 // refinements done so far.
 struct Relocator::Search {
   Search(const Relocator& r, std::span<const Observation> observations, int delta,
-         std::span<const TreeOptions::Heard> heard = {}, int at_least = 0)
+         std::span<const TreeOptions::Heard> heard = {}, const TreeOptions::Rival* rival = nullptr)
       : relocator(r),
         config(r.config_),
         frames(by_frame(make_echoes(observations, config), observations, heard)),
         matcher(r.scene_, config),
-        solutions(at_least > 0 ? at_least : config.min_matches, delta) {
+        solutions(rival ? rival->at_least : config.min_matches, delta),
+        rival(rival) {
     for (const auto& f : frames) echoes.insert(echoes.end(), f.begin(), f.end());
   }
 
@@ -286,7 +287,7 @@ struct Relocator::Search {
   SolutionSet solutions;
   std::unordered_set<std::uint64_t> refined_assignments;
   RelocationResult result;
-  const TreeOptions::Rival* rival = nullptr;  // a rival search's place to avoid
+  const TreeOptions::Rival* const rival;  // a rival search's place to avoid, or none
 };
 
 RelocationResult Relocator::verify(std::span<const Observation> observations, std::span<const Pose2> poses,
@@ -335,8 +336,7 @@ RelocationResult Relocator::relocate(std::span<const Observation> observations, 
     throw ConfigError("a rival search's radius and heading must be zero or more, and it needs three matches at least");
   const Clock::time_point until = std::min(options.until, deadline(Clock::now()));
   Search search(*this, observations, options.delta.value_or(config_.delta), options.heard,
-                options.rival ? options.rival->at_least : 0);
-  if (options.rival) search.rival = &*options.rival;
+                options.rival ? &*options.rival : nullptr);
   const auto& frames = search.frames;
   const auto& echoes = search.echoes;
   SolutionSet& solutions = search.solutions;
